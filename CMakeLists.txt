@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(shadowlab VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the rasterizer is the product and its hot loops must be optimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Determinism: the same source line must round the same way in every build of
+# every stage, so floating-point contraction into FMA is off everywhere.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(TinyGLTF REQUIRED)
+# OpenImageIO through pkg-config: Debian 12's CMake config of OpenImageIO
+# names /usr/include/opencv4 as an include folder without depending on
+# OpenCV, which breaks the generate step on a machine without it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(embree 3 REQUIRED)
+
+# One library per folder; dependencies point one way:
+# raster <- pipeline <- techniques <- tools.
+add_subdirectory(raster)
+add_subdirectory(pipeline)
+add_subdirectory(techniques)
+add_subdirectory(tools)
+
+option(SHADOWLAB_TESTS "Build the test suite" ON)
+if(SHADOWLAB_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

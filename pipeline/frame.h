@@ -1,0 +1,34 @@
+// A rendered frame: what a technique hands back to the command line, and
+// what the ground truth and the diff reports read.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+namespace sl {
+
+struct Frame {
+  int width = 0, height = 0;
+  int lightCount = 0;
+  // Final color, linear RGBA, row 0 at the top.
+  std::vector<glm::vec4> color;
+  // Camera depth buffer (window depth in [0, 1], 1 where nothing was drawn).
+  std::vector<float> depth;
+  // The raw stencil of the technique's final stencil pass (zeros if none).
+  std::vector<uint8_t> stencil;
+  // Light visibility per pixel and light, pixel-major: visibility[p * lightCount + l];
+  // 1 lit, 0 shadowed, fractions for filtering techniques.
+  std::vector<float> visibility;
+  // The visible surface per pixel in world space: xyz and w = 1 where a
+  // surface was drawn, w = 0 for background.
+  std::vector<glm::vec4> position;
+  // Geometric (face) normal of the visible surface, facing the camera; w = 1 covered.
+  std::vector<glm::vec4> normal;
+  // Which instance and triangle is visible, -1 for background (for the ground truth).
+  std::vector<int32_t> meshId;
+  std::vector<int32_t> primitiveId;
+};
+
+}  // namespace sl

@@ -1,0 +1,38 @@
+// What a technique renders with: the rasterizer (device and worker pool) and
+// a pool of framebuffers kept from one frame to the next.
+//
+// Reusing framebuffer memory matters: on this project's machines the page
+// faults of a fresh 1920x1080 G-buffer cost more than drawing into it.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "raster/rasterizer.h"
+
+namespace sl {
+
+class FramebufferPool {
+ public:
+  // The framebuffer kept under `role`, made anew only when the description
+  // differs from last time. Its contents are whatever the last user left:
+  // clear it before drawing.
+  raster::Framebuffer& get(std::string_view role, const raster::FramebufferDesc& desc);
+
+ private:
+  struct Entry {
+    raster::FramebufferDesc desc;
+    std::unique_ptr<raster::Framebuffer> framebuffer;
+  };
+  std::map<std::string, Entry, std::less<>> entries_;
+};
+
+struct RenderContext {
+  explicit RenderContext(const raster::RasterConfig& config = {}) : rasterizer(config) {}
+  raster::Rasterizer rasterizer;
+  FramebufferPool framebuffers;
+};
+
+}  // namespace sl

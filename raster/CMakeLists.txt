@@ -1,0 +1,13 @@
+# raster/: the device. Knows nothing of files, scenes or lights.
+add_library(shadowlab_raster STATIC
+  framebuffer.cpp
+  render_state.cpp
+  stage1_vertex.cpp
+  stage2_clip.cpp
+  stage3_setup.cpp
+  stage4_bin.cpp
+  stage5_coverage.cpp
+  rasterizer.cpp
+)
+target_include_directories(shadowlab_raster PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shadowlab_raster PUBLIC glm::glm PRIVATE TBB::tbb)

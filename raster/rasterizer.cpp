@@ -1,0 +1,265 @@
+#include "raster/rasterizer.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include "raster/stage1_vertex.h"
+#include "raster/stage2_clip.h"
+#include "raster/stage3_setup.h"
+#include "raster/stage4_bin.h"
+#include "raster/stage5_coverage.h"
+
+namespace sl::raster {
+
+RasterStats& RasterStats::operator+=(const RasterStats& o) {
+  trianglesSubmitted += o.trianglesSubmitted;
+  trianglesClippedAway += o.trianglesClippedAway;
+  trianglesCulled += o.trianglesCulled;
+  trianglesDegenerate += o.trianglesDegenerate;
+  trianglesRasterized += o.trianglesRasterized;
+  fragmentsCovered += o.fragmentsCovered;
+  fragmentsPassed += o.fragmentsPassed;
+  stencilWrites += o.stencilWrites;
+  return *this;
+}
+
+namespace {
+
+// Work is cut into pieces of fixed size; results never depend on the size.
+constexpr uint32_t kVerticesPerTask = 4096;
+constexpr uint32_t kTrianglesPerChunk = 4096;
+
+// One chunk of a draw's triangles through stages 2 to 4.
+struct Chunk {
+  uint32_t firstTriangle = 0, triangleCount = 0;
+  std::vector<SetupTriangle> triangles;
+  std::vector<float> varyings;
+  ChunkBins bins;
+  RasterStats stats;
+};
+
+struct DrawWork {
+  DrawCall call;
+  DrawExecution exec;
+  std::vector<VertexOut> vertices;
+  std::vector<uint32_t> outcodes;
+  uint32_t triangleCount = 0;
+  std::vector<Chunk> chunks;  // the first chunkCount are this draw's
+  size_t chunkCount = 0;
+};
+
+uint32_t vertexIndex(const DrawCall& call, size_t corner) {
+  return call.indices.empty() ? uint32_t(corner) : call.indices[corner];
+}
+
+// Stages 2 and 3 for the triangles of one chunk, then stage 4 for the chunk.
+void setupChunk(const DrawWork& work, const TileGrid& grid, Chunk& chunk) {
+  const ClipContext& clip = work.exec.setup.clip;
+  chunk.triangles.reserve(chunk.triangleCount);
+  chunk.varyings.reserve(size_t(chunk.triangleCount) * 3 * size_t(work.call.varyingCount));
+  ClippedPolygon polygon;
+  for (uint32_t prim = chunk.firstTriangle; prim < chunk.firstTriangle + chunk.triangleCount; ++prim) {
+    ++chunk.stats.trianglesSubmitted;
+    const uint32_t i0 = vertexIndex(work.call, 3 * size_t(prim)), i1 = vertexIndex(work.call, 3 * size_t(prim) + 1),
+                   i2 = vertexIndex(work.call, 3 * size_t(prim) + 2);
+    if (i0 >= work.vertices.size() || i1 >= work.vertices.size() || i2 >= work.vertices.size()) {
+      ++chunk.stats.trianglesDegenerate;  // an index past the vertex count draws nothing
+      continue;
+    }
+    const VertexOut& a = work.vertices[i0];
+    const VertexOut& b = work.vertices[i1];
+    const VertexOut& c = work.vertices[i2];
+    const ClipResult clipped = clipTriangle(clip, a, b, c, work.outcodes[i0], work.outcodes[i1], work.outcodes[i2], polygon);
+    if (clipped == ClipResult::Outside) {
+      ++chunk.stats.trianglesClippedAway;
+      continue;
+    }
+    const VertexOut* corners[kMaxPolygonVertices] = {&a, &b, &c};
+    int count = 3;
+    if (clipped == ClipResult::Clipped) {
+      count = polygon.count;
+      for (int i = 0; i < count; ++i) corners[i] = &polygon.vertices[size_t(i)];
+    }
+    WindowVertex window[kMaxPolygonVertices];
+    bool finite = true;
+    for (int i = 0; i < count; ++i) finite &= toWindow(clip, *corners[i], window[i]);
+    if (!finite) {
+      ++chunk.stats.trianglesDegenerate;
+      continue;
+    }
+    // A clipped polygon is convex: draw it as a fan, which keeps its facing.
+    for (int i = 1; i + 1 < count; ++i) {
+      switch (setupTriangle(work.exec.setup, window[0], window[i], window[i + 1], prim, chunk.triangles, chunk.varyings)) {
+        case SetupResult::Emitted: ++chunk.stats.trianglesRasterized; break;
+        case SetupResult::Culled: ++chunk.stats.trianglesCulled; break;
+        case SetupResult::Degenerate: ++chunk.stats.trianglesDegenerate; break;
+        case SetupResult::Empty: break;
+      }
+    }
+  }
+  binChunk(grid, chunk.triangles, chunk.bins);
+}
+
+}  // namespace
+
+struct Rasterizer::Impl {
+  explicit Impl(int threads) : arena(threads > 0 ? threads : tbb::task_arena::automatic) {
+    // More threads than cores are allowed (tests run 8 on 2 cores to check
+    // determinism); oneTBB caps its workers at the core count unless told.
+    if (threads > tbb::info::default_concurrency()) {
+      moreWorkers = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    }
+  }
+  std::unique_ptr<tbb::global_control> moreWorkers;
+  tbb::task_arena arena;
+  Framebuffer* target = nullptr;
+  std::vector<DrawCall> queue;
+  std::vector<DrawWork> work;  // reused by every finish()
+};
+
+Rasterizer::Rasterizer(const RasterConfig& config) : config_(config) {
+  if (config.tileSize < kMinTileSize || config.tileSize > kMaxTileSize || config.tileSize % 8 != 0) {
+    throw std::invalid_argument("tile size " + std::to_string(config.tileSize) +
+                                " must be a multiple of 8 in [8, 512]");
+  }
+  if (config.threads < 0) throw std::invalid_argument("thread count must be >= 0");
+  impl_ = std::make_unique<Impl>(config.threads);
+}
+
+Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::draw(Framebuffer& target, DrawCall call) {
+  if (impl_->target && impl_->target != &target) finish();
+  if (call.varyingCount < 0 || call.varyingCount > kMaxVaryings) {
+    throw std::invalid_argument("varying count " + std::to_string(call.varyingCount) + " outside [0, 16]");
+  }
+  if (!call.vertexShader) throw std::invalid_argument("draw call without a vertex shader");
+  impl_->target = &target;
+  impl_->queue.push_back(std::move(call));
+}
+
+void Rasterizer::finish() {
+  if (impl_->queue.empty()) return;
+  Framebuffer& fb = *impl_->target;
+  const TileGrid grid = makeTileGrid(fb.width(), fb.height(), config_.tileSize);
+
+  // Freeze every draw with its derived per-draw contexts. The work buffers
+  // are kept from one finish() to the next: reusing their memory avoids
+  // page faults that otherwise cost more than the rasterization itself.
+  std::vector<DrawWork>& draws = impl_->work;
+  const size_t drawCount = impl_->queue.size();
+  if (draws.size() < drawCount) draws.resize(drawCount);
+  for (size_t d = 0; d < drawCount; ++d) {
+    DrawWork& w = draws[d];
+    w.call = std::move(impl_->queue[d]);
+    w.exec.call = &w.call;
+    w.exec.setup = makeSetupContext(w.call.state, w.call.varyingCount, fb.width(), fb.height());
+    const DepthRange& range = w.call.state.depthRange;
+    w.exec.depthClampMin = std::min(range.nearValue, range.farValue);
+    w.exec.depthClampMax = std::max(range.nearValue, range.farValue);
+    const size_t corners = w.call.indices.empty() ? w.call.vertexCount : w.call.indices.size();
+    w.triangleCount = uint32_t(corners / 3);
+    w.vertices.resize(w.call.vertexCount);
+    w.outcodes.resize(w.call.vertexCount);
+    const size_t chunkCount = (w.triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
+    if (w.chunks.size() < chunkCount) w.chunks.resize(chunkCount);
+    w.chunkCount = chunkCount;
+    for (size_t c = 0; c < chunkCount; ++c) {
+      Chunk& chunk = w.chunks[c];
+      chunk.firstTriangle = uint32_t(c) * kTrianglesPerChunk;
+      chunk.triangleCount = std::min(kTrianglesPerChunk, w.triangleCount - chunk.firstTriangle);
+      chunk.triangles.clear();
+      chunk.varyings.clear();
+      chunk.stats = {};
+    }
+  }
+  impl_->queue.clear();
+  impl_->target = nullptr;
+
+  struct Task { size_t draw; uint32_t index; };
+  impl_->arena.execute([&] {
+    // Stage 1: vertices, in parallel over fixed ranges of every draw.
+    std::vector<Task> vertexTasks;
+    for (size_t d = 0; d < drawCount; ++d)
+      for (uint32_t first = 0; first < draws[d].call.vertexCount; first += kVerticesPerTask) vertexTasks.push_back({d, first});
+    tbb::parallel_for(size_t(0), vertexTasks.size(), [&](size_t t) {
+      DrawWork& w = draws[vertexTasks[t].draw];
+      const uint32_t begin = vertexTasks[t].index, end = std::min(begin + kVerticesPerTask, w.call.vertexCount);
+      shadeVertices(w.call, begin, end, w.vertices);
+      for (uint32_t i = begin; i < end; ++i) w.outcodes[i] = vertexOutcode(w.exec.setup.clip, w.vertices[i]);
+    });
+
+    // Stages 2 to 4: clip, set up and bin, in parallel over chunks.
+    std::vector<Task> chunkTasks;
+    for (size_t d = 0; d < drawCount; ++d)
+      for (uint32_t c = 0; c < draws[d].chunkCount; ++c) chunkTasks.push_back({d, c});
+    tbb::parallel_for(size_t(0), chunkTasks.size(), [&](size_t t) {
+      DrawWork& w = draws[chunkTasks[t].draw];
+      setupChunk(w, grid, w.chunks[chunkTasks[t].index]);
+    });
+
+    // Stages 5 and 6: every tile walks draws, chunks and bins in submission
+    // order. Tiles are disjoint, so workers never touch the same pixel.
+    std::vector<RasterStats> tileStats(size_t(grid.tileCount()));
+    tbb::parallel_for(0, grid.tileCount(), [&](int tile) {
+      const int tx = tile % grid.tilesX, ty = tile / grid.tilesX;
+      const TileRect rect{tx * grid.tileSize, ty * grid.tileSize, std::min((tx + 1) * grid.tileSize, fb.width()),
+                          std::min((ty + 1) * grid.tileSize, fb.height())};
+      RasterStats& stats = tileStats[size_t(tile)];
+      for (size_t d = 0; d < drawCount; ++d) {
+        const DrawWork& w = draws[d];
+        for (size_t c = 0; c < w.chunkCount; ++c) {
+          const Chunk& chunk = w.chunks[c];
+          for (uint32_t e = chunk.bins.offsets[size_t(tile)]; e < chunk.bins.offsets[size_t(tile) + 1]; ++e) {
+            const SetupTriangle& t = chunk.triangles[chunk.bins.entries[e]];
+            rasterizeTriangle(w.exec, t, chunk.varyings.data() + t.varyingOffset, rect, fb, stats);
+          }
+        }
+      }
+    });
+
+    for (size_t d = 0; d < drawCount; ++d)
+      for (size_t c = 0; c < draws[d].chunkCount; ++c) stats_ += draws[d].chunks[c].stats;
+    // Release the draws' shaders (and what they captured) now.
+    for (size_t d = 0; d < drawCount; ++d) draws[d].call = DrawCall{};
+    for (const RasterStats& s : tileStats) stats_ += s;
+  });
+}
+
+void Rasterizer::parallelFor(int count, const std::function<void(int)>& body) {
+  impl_->arena.execute([&] { tbb::parallel_for(0, count, [&](int i) { body(i); }); });
+}
+
+void Rasterizer::clear(Framebuffer& target, const ClearValues& values) {
+  finish();
+  const int width = target.width();
+  const float depth = std::clamp(values.depth, 0.0f, 1.0f);
+  impl_->arena.execute([&] {
+    tbb::parallel_for(0, target.height(), [&](int y) {
+      const size_t begin = target.pixelIndex(0, y), end = begin + size_t(width);
+      if (values.clearColor) {
+        for (int t = 0; t < target.colorTargetCount(); ++t) {
+          auto& plane = target.color(t);
+          for (size_t i = begin; i < end; ++i)
+            for (int c = 0; c < 4; ++c)
+              if (values.colorMask[c]) plane[i][c] = values.color[c];
+        }
+      }
+      if (values.clearDepth && values.depthWriteMask && target.hasDepth())
+        std::fill(target.depth().begin() + long(begin), target.depth().begin() + long(end), depth);
+      if (values.clearStencil && target.hasStencil()) {
+        auto& s = target.stencil();
+        for (size_t i = begin; i < end; ++i)
+          s[i] = uint8_t((s[i] & ~values.stencilWriteMask) | (values.stencil & values.stencilWriteMask));
+      }
+    });
+  });
+}
+
+}  // namespace sl::raster

@@ -1,0 +1,147 @@
+#include "raster/stage2_clip.h"
+
+#include <cmath>
+
+namespace sl::raster {
+
+namespace {
+
+// Plane numbering: 0 is w > 0, 1 near, 2 far, 3..6 the guard band, 7.. user.
+constexpr int kPlaneW = 0, kPlaneNear = 1, kPlaneFar = 2, kPlaneGuard = 3, kPlaneUser = 7;
+static_assert(kPlaneUser + kMaxClipPlanes == kClipPlaneCount);
+
+// Points with w this small are treated as at (or behind) the eye: no visible
+// point has w <= 0, and dividing by a w of zero would make NaN.
+constexpr float kMinClipW = 1e-30f;
+
+float planeDistance(const ClipContext& ctx, int plane, const VertexOut& v) {
+  const glm::vec4& p = v.clip;
+  switch (plane) {
+    case kPlaneW: return p.w - kMinClipW;
+    case kPlaneNear: return ctx.depthMode == DepthMode::ZeroToOne ? p.z : p.z + p.w;
+    case kPlaneFar: return p.w - p.z;
+    case kPlaneGuard + 0: return float(ctx.guardX) * p.w + p.x;
+    case kPlaneGuard + 1: return float(ctx.guardX) * p.w - p.x;
+    case kPlaneGuard + 2: return float(ctx.guardY) * p.w + p.y;
+    case kPlaneGuard + 3: return float(ctx.guardY) * p.w - p.y;
+    default: return v.clipDistance[plane - kPlaneUser];
+  }
+}
+
+uint32_t activePlanes(const ClipContext& ctx) {
+  uint32_t planes = (1u << kPlaneW) | (0xFu << kPlaneGuard);
+  if (!ctx.depthClamp) planes |= (1u << kPlaneNear) | (1u << kPlaneFar);
+  planes |= uint32_t(ctx.userPlanes) << kPlaneUser;
+  return planes;
+}
+
+// Bit p set: the vertex is outside plane p. NaN distances count as outside.
+uint32_t outcode(const ClipContext& ctx, uint32_t planes, const VertexOut& v) {
+  uint32_t code = 0;
+  for (uint32_t bits = planes; bits; bits &= bits - 1) {
+    const int plane = __builtin_ctz(bits);
+    if (!(planeDistance(ctx, plane, v) >= 0.0f)) code |= 1u << plane;
+  }
+  return code;
+}
+
+// The intersection of edge (inside, outside) with a plane. Always computed
+// from the inside vertex towards the outside one, so that the two triangles
+// sharing an edge make bit-identical new vertices: no cracks after clipping.
+void intersect(const ClipContext& ctx, const VertexOut& in, float dIn, const VertexOut& out,
+               float dOut, VertexOut& result) {
+  const float t = dIn / (dIn - dOut);
+  auto lerp = [t](float a, float b) { return a + t * (b - a); };
+  for (int i = 0; i < 4; ++i) result.clip[i] = lerp(in.clip[i], out.clip[i]);
+  for (int i = 0; i < kMaxClipPlanes; ++i) result.clipDistance[i] = lerp(in.clipDistance[i], out.clipDistance[i]);
+  for (int i = 0; i < ctx.varyingCount; ++i) result.varyings[i] = lerp(in.varyings[i], out.varyings[i]);
+}
+
+// Sutherland-Hodgman against one plane.
+int clipAgainstPlane(const ClipContext& ctx, int plane, const VertexOut* src, int count, VertexOut* dst) {
+  int written = 0;
+  for (int i = 0; i < count; ++i) {
+    const VertexOut& cur = src[i];
+    const VertexOut& next = src[(i + 1) % count];
+    const float dCur = planeDistance(ctx, plane, cur);
+    const float dNext = planeDistance(ctx, plane, next);
+    const bool curIn = dCur >= 0.0f, nextIn = dNext >= 0.0f;
+    if (curIn) dst[written++] = cur;
+    if (curIn && !nextIn) intersect(ctx, cur, dCur, next, dNext, dst[written++]);
+    if (!curIn && nextIn) intersect(ctx, next, dNext, cur, dCur, dst[written++]);
+  }
+  return written;
+}
+
+}  // namespace
+
+ClipContext makeClipContext(const RenderState& state, int varyingCount, int fbWidth, int fbHeight) {
+  ClipContext ctx;
+  ctx.userPlanes = state.clipDistanceEnabled;
+  ctx.depthClamp = state.depth.clamp;
+  ctx.depthMode = state.depthMode;
+  ctx.varyingCount = varyingCount;
+  const Viewport& vp = state.viewport;
+  const bool whole = vp.width <= 0 || vp.height <= 0;
+  const double vx = whole ? 0 : vp.x, vyGl = whole ? 0 : vp.y;
+  const double vw = whole ? fbWidth : vp.width, vh = whole ? fbHeight : vp.height;
+  ctx.viewportX = vx;
+  ctx.viewportWidth = vw;
+  ctx.viewportHeight = vh;
+  // GL's viewport origin is its bottom-left corner; image rows count from the top.
+  ctx.viewportTopY = double(fbHeight) - (vyGl + vh);
+  ctx.guardX = 1.0 + 2.0 * kGuardBandPixels / vw;
+  ctx.guardY = 1.0 + 2.0 * kGuardBandPixels / vh;
+  ctx.depthNear = state.depthRange.nearValue;
+  ctx.depthFar = state.depthRange.farValue;
+  return ctx;
+}
+
+uint32_t vertexOutcode(const ClipContext& ctx, const VertexOut& v) {
+  return outcode(ctx, activePlanes(ctx), v);
+}
+
+ClipResult clipTriangle(const ClipContext& ctx, const VertexOut& a, const VertexOut& b,
+                        const VertexOut& c, uint32_t codeA, uint32_t codeB, uint32_t codeC,
+                        ClippedPolygon& polygon) {
+  if ((codeA | codeB | codeC) == 0) return ClipResult::Inside;
+  if (codeA & codeB & codeC) return ClipResult::Outside;
+
+  // Clip against each plane some vertex is outside of, in a fixed order.
+  std::array<VertexOut, kMaxPolygonVertices> scratch;
+  VertexOut* src = polygon.vertices.data();
+  VertexOut* dst = scratch.data();
+  src[0] = a;
+  src[1] = b;
+  src[2] = c;
+  int count = 3;
+  for (uint32_t bits = codeA | codeB | codeC; bits; bits &= bits - 1) {
+    count = clipAgainstPlane(ctx, __builtin_ctz(bits), src, count, dst);
+    std::swap(src, dst);
+    if (count < 3) return ClipResult::Outside;
+  }
+  if (src != polygon.vertices.data()) std::copy(src, src + count, polygon.vertices.data());
+  polygon.count = count;
+  return ClipResult::Clipped;
+}
+
+bool toWindow(const ClipContext& ctx, const VertexOut& v, WindowVertex& out) {
+  // Perspective division (GL 4.5 §13.6) in double, then the viewport
+  // transformation (§13.8): x_w = (p_x / 2) x_d + o_x, z_w from the depth
+  // range and clip-control depth mode.
+  const double invW = 1.0 / double(v.clip.w);
+  const double xNdc = double(v.clip.x) * invW, yNdc = double(v.clip.y) * invW,
+               zNdc = double(v.clip.z) * invW;
+  out.x = ctx.viewportX + (xNdc + 1.0) * 0.5 * ctx.viewportWidth;
+  // y_ndc = +1 is the top of the viewport, which is its first image row.
+  out.y = ctx.viewportTopY + (1.0 - yNdc) * 0.5 * ctx.viewportHeight;
+  const double n = ctx.depthNear, f = ctx.depthFar;
+  const double zWindow = ctx.depthMode == DepthMode::ZeroToOne ? (f - n) * zNdc + n
+                                                               : 0.5 * (f - n) * zNdc + 0.5 * (n + f);
+  out.depth = float(zWindow);
+  out.invW = float(invW);
+  out.varyings = v.varyings.data();
+  return std::isfinite(out.x) && std::isfinite(out.y) && std::isfinite(zWindow) && std::isfinite(invW);
+}
+
+}  // namespace sl::raster

@@ -1,0 +1,158 @@
+#include "raster/stage3_setup.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sl::raster {
+
+namespace {
+
+struct FixedVertex {
+  int64_t x, y;  // window position in 1/kSubpixelScale pixels
+  const WindowVertex* window;
+};
+
+// floor(a / b) for b > 0.
+int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// The pixel index range [first, last] whose centres i * S + S/2 lie within
+// [lo, hi] (fixed point).
+void coveredPixelRange(int64_t lo, int64_t hi, int32_t& first, int32_t& last) {
+  constexpr int64_t half = kSubpixelScale / 2;
+  first = int32_t(-floorDiv(-(lo - half), kSubpixelScale));  // ceil
+  last = int32_t(floorDiv(hi - half, kSubpixelScale));
+}
+
+// Top-left rule for an edge from `from` to `to` of a triangle whose edge
+// functions are positive inside, image coordinates (y down): a top edge is
+// horizontal with the triangle below it, which here means it runs towards +x;
+// a left edge runs upwards (towards -y).
+bool isTopLeft(const FixedVertex& from, const FixedVertex& to) {
+  const int64_t dx = to.x - from.x, dy = to.y - from.y;
+  return dy < 0 || (dy == 0 && dx > 0);
+}
+
+}  // namespace
+
+SetupContext makeSetupContext(const RenderState& state, int varyingCount, int fbWidth, int fbHeight) {
+  SetupContext ctx;
+  ctx.clip = makeClipContext(state, varyingCount, fbWidth, fbHeight);
+  ctx.cull = state.cull;
+  ctx.polygonOffset = state.polygonOffset;
+  ctx.varyingCount = varyingCount;
+  const double vx = ctx.clip.viewportX, vy = ctx.clip.viewportTopY;
+  ctx.boundsMinX = int32_t(std::max(0.0, vx));
+  ctx.boundsMinY = int32_t(std::max(0.0, vy));
+  ctx.boundsMaxX = int32_t(std::min(double(fbWidth), vx + ctx.clip.viewportWidth)) - 1;
+  ctx.boundsMaxY = int32_t(std::min(double(fbHeight), vy + ctx.clip.viewportHeight)) - 1;
+  return ctx;
+}
+
+double minimumResolvableDepthDifference(float maxDepth) {
+  // frexp gives maxDepth = m * 2^k with m in [0.5, 1): the IEEE exponent is
+  // e = k - 1, so r = 2^(k - 24). Depth 0 has no exponent; use the smallest
+  // normal float's, the finest difference the buffer can hold near zero.
+  if (!(maxDepth > 0.0f)) return std::ldexp(1.0, -126 - 23);
+  int k = 0;
+  std::frexp(maxDepth, &k);
+  return std::ldexp(1.0, k - 24);
+}
+
+SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const WindowVertex& b,
+                          const WindowVertex& c, uint32_t primitiveId,
+                          std::vector<SetupTriangle>& triangles, std::vector<float>& varyings) {
+  // Snap to fixed point, once, round to nearest. Positions are inside the
+  // guard band (stage2), so they fit the budget asserted in conventions.h.
+  auto snap = [](const WindowVertex& w) {
+    return FixedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), &w};
+  };
+  FixedVertex v[3] = {snap(a), snap(b), snap(c)};
+
+  // Facing: GL's area (equation 14.8) is computed with y up; with y down the
+  // sign flips, so a counter-clockwise triangle on screen has negative area2.
+  int64_t area2 = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
+  if (area2 == 0) return SetupResult::Degenerate;
+  const bool counterClockwise = area2 < 0;
+  const bool frontFacing =
+      ctx.cull.frontFace == FrontFace::CounterClockwise ? counterClockwise : !counterClockwise;
+  if (ctx.cull.enabled) {
+    const bool culled = ctx.cull.face == CullFace::FrontAndBack ||
+                        (ctx.cull.face == CullFace::Back && !frontFacing) ||
+                        (ctx.cull.face == CullFace::Front && frontFacing);
+    if (culled) return SetupResult::Culled;
+  }
+
+  // Orient so that edge functions are positive inside, then rotate so that
+  // the vertex with the smallest (y, x) comes first: the same triangle gives
+  // the same setup, bit for bit, whatever its first vertex or winding.
+  if (area2 < 0) {
+    std::swap(v[1], v[2]);
+    area2 = -area2;
+  }
+  auto lexLess = [](const FixedVertex& p, const FixedVertex& q) {
+    return p.y < q.y || (p.y == q.y && p.x < q.x);
+  };
+  const int first = lexLess(v[1], v[0]) ? (lexLess(v[2], v[1]) ? 2 : 1) : (lexLess(v[2], v[0]) ? 2 : 0);
+  std::rotate(v, v + first, v + 3);
+
+  // Bounding box of covered pixel centres, within the viewport.
+  SetupTriangle t;
+  coveredPixelRange(std::min({v[0].x, v[1].x, v[2].x}), std::max({v[0].x, v[1].x, v[2].x}), t.minX, t.maxX);
+  coveredPixelRange(std::min({v[0].y, v[1].y, v[2].y}), std::max({v[0].y, v[1].y, v[2].y}), t.minY, t.maxY);
+  t.minX = std::max(t.minX, ctx.boundsMinX);
+  t.minY = std::max(t.minY, ctx.boundsMinY);
+  t.maxX = std::min(t.maxX, ctx.boundsMaxX);
+  t.maxY = std::min(t.maxY, ctx.boundsMaxY);
+  if (t.minX > t.maxX || t.minY > t.maxY) return SetupResult::Empty;
+
+  // Edge i runs from vertex i+1 to vertex i+2:
+  // E(p) = (x1 - x0)(p_y - y0) - (y1 - y0)(p_x - x0), with the sample point
+  // p = (S x + S/2, S y + S/2) of pixel (x, y) expanded into steps and offset.
+  constexpr int64_t S = kSubpixelScale, half = kSubpixelScale / 2;
+  for (int i = 0; i < 3; ++i) {
+    const FixedVertex& from = v[(i + 1) % 3];
+    const FixedVertex& to = v[(i + 2) % 3];
+    const int64_t dx = to.x - from.x, dy = to.y - from.y;
+    t.stepX[i] = -dy * S;
+    t.stepY[i] = dx * S;
+    t.offset[i] = dx * (half - from.y) - dy * (half - from.x);
+    t.bias[i] = isTopLeft(from, to) ? 0 : 1;
+  }
+  t.area2 = area2;
+
+  // Depth plane through the snapped vertices (window depth is affine in
+  // window space, GL 4.5 §14.6.1 equation 14.10).
+  const double x0 = double(v[0].x) / S, y0 = double(v[0].y) / S;
+  const double ux = double(v[1].x) / S - x0, uy = double(v[1].y) / S - y0;
+  const double wx = double(v[2].x) / S - x0, wy = double(v[2].y) / S - y0;
+  const double z0 = v[0].window->depth;
+  const double uz = double(v[1].window->depth) - z0, wz = double(v[2].window->depth) - z0;
+  const double det = ux * wy - uy * wx;
+  t.dDepthDx = (uz * wy - uy * wz) / det;
+  t.dDepthDy = (ux * wz - uz * wx) / det;
+  t.x0 = x0;
+  t.y0 = y0;
+  t.depthAtV0 = z0;
+
+  // Polygon offset (GL 4.5 §14.6.5): o = m * factor + r * units, with the
+  // maximum depth slope m approximated by max(|dz/dx|, |dz/dy|), as the spec
+  // allows, and r for the largest depth of the primitive.
+  if (ctx.polygonOffset.fillEnabled) {
+    const double m = std::max(std::abs(t.dDepthDx), std::abs(t.dDepthDy));
+    const float maxDepth = std::max({v[0].window->depth, v[1].window->depth, v[2].window->depth});
+    t.depthAtV0 += m * ctx.polygonOffset.factor +
+                   minimumResolvableDepthDifference(maxDepth) * ctx.polygonOffset.units;
+  }
+
+  for (int i = 0; i < 3; ++i) t.invW[i] = v[i].window->invW;
+  t.varyingOffset = uint32_t(varyings.size());
+  for (int i = 0; i < 3; ++i) {
+    varyings.insert(varyings.end(), v[i].window->varyings, v[i].window->varyings + ctx.varyingCount);
+  }
+  t.primitiveId = primitiveId;
+  t.frontFacing = frontFacing;
+  triangles.push_back(t);
+  return SetupResult::Emitted;
+}
+
+}  // namespace sl::raster

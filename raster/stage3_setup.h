@@ -1,0 +1,63 @@
+// Stage 3: triangle setup. Snaps window positions to fixed point once, decides
+// facing and culling, and builds the exact integer edge functions with the
+// top-left fill rule, the depth plane and the polygon offset.
+//
+// Fill rule (GL 4.5 §14.6.1 asks only that a point on a shared edge belongs
+// to exactly one of the two polygons): a pixel centre exactly on an edge is
+// inside when the edge is a top or a left edge, in image coordinates with y
+// down, as Direct3D and most GL drivers define it. With edge functions that
+// are positive inside, the rule is a bias of one on the other edges.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "raster/stage2_clip.h"
+
+namespace sl::raster {
+
+struct SetupTriangle {
+  // Edge function i at pixel (x, y), evaluated at the pixel centre in
+  // fixed point: E_i = stepX[i] * x + stepY[i] * y + offset[i]. Exact.
+  // Edge i is opposite vertex i, so E_i / area2 is vertex i's barycentric.
+  // The pixel is covered when E_i - bias[i] >= 0 for all three (bias 0 on
+  // top and left edges, 1 elsewhere).
+  int64_t stepX[3], stepY[3], offset[3];
+  int64_t area2;  // twice the area in fixed-point units squared, > 0
+  int32_t bias[3];
+  // Inclusive pixel bounds, already clipped to the viewport and framebuffer.
+  int32_t minX, minY, maxX, maxY;
+  // Depth plane in window space: depth(x, y) = depthAtV0 + dDepthDx * (cx - x0)
+  // + dDepthDy * (cy - y0) at pixel centre (cx, cy); polygon offset included.
+  double depthAtV0, dDepthDx, dDepthDy, x0, y0;
+  float invW[3];
+  uint32_t varyingOffset;  // into the chunk's varyings: 3 * varyingCount floats
+  uint32_t primitiveId;
+  bool frontFacing;
+};
+
+struct SetupContext {
+  ClipContext clip;
+  CullState cull;
+  PolygonOffset polygonOffset;
+  int varyingCount = 0;
+  // Pixel rectangle a triangle may touch: the viewport within the framebuffer.
+  int32_t boundsMinX = 0, boundsMinY = 0, boundsMaxX = 0, boundsMaxY = 0;
+};
+
+SetupContext makeSetupContext(const RenderState& state, int varyingCount, int fbWidth, int fbHeight);
+
+enum class SetupResult { Emitted, Culled, Degenerate, Empty };
+
+// Sets up one triangle. When it is emitted, appends it to `triangles` and its
+// vertices' varyings to `varyings`.
+SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const WindowVertex& b,
+                          const WindowVertex& c, uint32_t primitiveId,
+                          std::vector<SetupTriangle>& triangles, std::vector<float>& varyings);
+
+// The minimum resolvable difference r of a float32 depth buffer for a
+// primitive whose largest depth is maxDepth (GL 4.5 §14.6.5): 2^(e - 23)
+// where e is the exponent of maxDepth.
+double minimumResolvableDepthDifference(float maxDepth);
+
+}  // namespace sl::raster

@@ -1,0 +1,24 @@
+// unshadowed: Lambert diffuse plus ambient, every light visible everywhere.
+//
+// Passes: (1) G-buffer of the scene from the camera; (2) deferred Lambert
+// shading with visibility 1. The baseline every shadow technique is compared
+// against: its diff report shows every shadowed pixel as a false light.
+#pragma once
+
+#include "techniques/technique.h"
+
+namespace sl {
+
+class UnshadowedTechnique : public Technique {
+ public:
+  std::string_view name() const override { return "unshadowed"; }
+  std::string_view summary() const override { return "Lambert plus ambient, no shadows (the baseline)"; }
+  using Technique::render;
+  void render(RenderContext& context, const FrameRequest& request, const ParameterSet& parameters,
+              Frame& frame) const override;
+};
+
+// The camera's clip-from-world matrix for a request's image size.
+glm::mat4 cameraClipFromWorld(const FrameRequest& request);
+
+}  // namespace sl

@@ -1,0 +1,20 @@
+# Rasterizer test suite: GL 4.5 semantics checked against closed forms
+# (analytic pixel sets, plane depths, stencil arithmetic), see tolerances.h.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(test_raster
+  test_blend.cpp
+  test_clip.cpp
+  test_cull.cpp
+  test_depth.cpp
+  test_determinism.cpp
+  test_fill_rule.cpp
+  test_framebuffer.cpp
+  test_interpolation.cpp
+  test_polygon_offset.cpp
+  test_stencil.cpp
+)
+target_include_directories(test_raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_raster PRIVATE shadowlab_raster GTest::gtest_main)
+gtest_discover_tests(test_raster DISCOVERY_TIMEOUT 60)

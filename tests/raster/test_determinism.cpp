@@ -1,0 +1,158 @@
+// Determinism: the same draws give byte-identical depth, stencil and color
+// planes (and identical statistics) for every thread count and tile size
+// (rasterizer.h: tiles process their triangles in submission order).
+//
+// The scene is order-sensitive on purpose: thousands of overlapping
+// triangles with LEQUAL depth, wrapping stencil increments and decrements by
+// facing, alpha and additive blending (non-commutative in float), polygon
+// offset, culling, discard, perspective-correct varyings, near/far clipping,
+// on a framebuffer whose sides are not multiples of any tile size.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "raster_test_util.h"
+
+namespace sl::raster::test {
+namespace {
+
+constexpr int kW = 203, kH = 157;
+
+struct SceneDraw {
+  RenderState state;
+  Geometry geometry;
+  bool discard = false;
+};
+
+std::vector<SceneDraw> buildScene() {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<float> centre(-1.3f, 1.3f), offset(-0.3f, 0.3f), depth(-1.2f, 1.2f),
+      w(0.5f, 2.0f), unit(0.0f, 1.0f);
+  auto randomTriangles = [&](int count) {
+    Geometry g;
+    for (int t = 0; t < count; ++t) {
+      const float cx = centre(rng), cy = centre(rng);
+      for (int k = 0; k < 3; ++k) {
+        const float wk = w(rng);
+        g.clip.push_back({(cx + offset(rng)) * wk, (cy + offset(rng)) * wk, depth(rng) * wk, wk});
+        std::array<float, kMaxVaryings> v{};
+        for (int i = 0; i < 4; ++i) v[i] = unit(rng);
+        g.varyings.push_back(v);
+      }
+    }
+    return g;
+  };
+
+  std::vector<SceneDraw> draws(4);
+  // 1: opaque, LEQUAL, stencil counts by facing.
+  draws[0].state.depth = {true, CompareFunc::LessEqual, true, false};
+  draws[0].state.stencil.enabled = true;
+  draws[0].state.stencil.front.depthPass = StencilOp::IncrWrap;
+  draws[0].state.stencil.front.depthFail = StencilOp::Invert;
+  draws[0].state.stencil.back.depthPass = StencilOp::DecrWrap;
+  draws[0].state.stencil.back.depthFail = StencilOp::Incr;
+  draws[0].geometry = randomTriangles(1200);
+  // 2: alpha blending, LESS without depth writes, stencil-tested.
+  draws[1].state.depth = {true, CompareFunc::Less, false, false};
+  draws[1].state.blend = BlendState::alpha();
+  draws[1].state.stencil.enabled = true;
+  draws[1].state.stencil.front = {CompareFunc::NotEqual, 3, 0x07, 0xFF, StencilOp::Keep, StencilOp::Decr, StencilOp::IncrWrap};
+  draws[1].state.stencil.back = {CompareFunc::Greater, 0x80, 0xFF, 0x0F, StencilOp::Invert, StencilOp::Keep, StencilOp::Replace};
+  draws[1].geometry = randomTriangles(1000);
+  // 3: additive, back faces culled, polygon offset, depth clamp.
+  draws[2].state.depth = {true, CompareFunc::LessEqual, true, true};
+  draws[2].state.blend = BlendState::additive();
+  draws[2].state.cull.enabled = true;
+  draws[2].state.polygonOffset = {true, 1.5f, 3.0f};
+  draws[2].geometry = randomTriangles(600);
+  // 4: discard by primitive id and pixel, late tests, color mask.
+  draws[3].state.depth = {true, CompareFunc::GreaterEqual, true, false};
+  draws[3].state.colorMask = {true, false, true, true};
+  draws[3].state.blend = BlendState::alpha();
+  draws[3].discard = true;
+  draws[3].geometry = randomTriangles(400);
+  return draws;
+}
+
+struct Planes {
+  std::vector<float> depth;
+  std::vector<uint8_t> stencil;
+  std::vector<glm::vec4> color;
+  RasterStats stats;
+};
+
+Planes render(int threads, int tileSize) {
+  static const std::vector<SceneDraw> scene = buildScene();
+  Rasterizer rast(RasterConfig{threads, tileSize});
+  Framebuffer fb = makeFramebuffer(kW, kH);
+  clearAll(rast, fb, glm::vec4(0.1f, 0.2f, 0.3f, 0.5f), 1.0f, 0x40);
+  for (const SceneDraw& d : scene) {
+    FragmentShader shader;
+    if (d.discard) {
+      shader = [](const FragmentIn& in, FragmentOut& out) {
+        out.color[0] = glm::vec4(in.varyings[0], in.varyings[1], in.varyings[2], in.varyings[3]);
+        return (in.primitiveId + uint32_t(in.x) + 2 * uint32_t(in.y)) % 5 != 0;
+      };
+    } else {
+      shader = [](const FragmentIn& in, FragmentOut& out) {
+        out.color[0] = glm::vec4(in.varyings[0], in.varyings[1] * in.depth, in.varyings[2],
+                                 in.frontFacing ? in.varyings[3] : 0.5f * in.varyings[3]);
+        return true;
+      };
+    }
+    DrawCall call = makeDraw(d.state, d.geometry, std::move(shader), 4);
+    call.shaderMayDiscard = d.discard;
+    rast.draw(fb, std::move(call));
+  }
+  rast.finish();
+  return {fb.depth(), fb.stencil(), fb.color(0), rast.stats()};
+}
+
+const Planes& reference() {
+  static const Planes planes = render(1, kDefaultTileSize);
+  return planes;
+}
+
+using Config = std::tuple<int, int>;  // threads, tile size
+class Determinism : public ::testing::TestWithParam<Config> {};
+
+TEST_P(Determinism, ByteIdenticalToSingleThread) {
+  const auto [threads, tileSize] = GetParam();
+  const Planes& ref = reference();
+  // The scene must exercise what it claims to.
+  ASSERT_GT(ref.stats.fragmentsCovered, 100000u);
+  ASSERT_GT(ref.stats.trianglesCulled, 0u);
+  ASSERT_GT(ref.stats.trianglesClippedAway + ref.stats.trianglesRasterized, ref.stats.trianglesSubmitted / 2);
+
+  const Planes p = render(threads, tileSize);
+  EXPECT_EQ(std::memcmp(p.depth.data(), ref.depth.data(), ref.depth.size() * sizeof(float)), 0) << "depth";
+  EXPECT_EQ(std::memcmp(p.stencil.data(), ref.stencil.data(), ref.stencil.size()), 0) << "stencil";
+  EXPECT_EQ(std::memcmp(p.color.data(), ref.color.data(), ref.color.size() * sizeof(glm::vec4)), 0) << "color";
+  EXPECT_EQ(p.stats.trianglesSubmitted, ref.stats.trianglesSubmitted);
+  EXPECT_EQ(p.stats.trianglesClippedAway, ref.stats.trianglesClippedAway);
+  EXPECT_EQ(p.stats.trianglesCulled, ref.stats.trianglesCulled);
+  EXPECT_EQ(p.stats.trianglesDegenerate, ref.stats.trianglesDegenerate);
+  EXPECT_EQ(p.stats.trianglesRasterized, ref.stats.trianglesRasterized);
+  EXPECT_EQ(p.stats.fragmentsCovered, ref.stats.fragmentsCovered);
+  EXPECT_EQ(p.stats.fragmentsPassed, ref.stats.fragmentsPassed);
+  EXPECT_EQ(p.stats.stencilWrites, ref.stats.stencilWrites);
+}
+
+INSTANTIATE_TEST_SUITE_P(ThreadsAndTiles, Determinism,
+                         ::testing::Combine(::testing::Values(1, 2, 3, 8), ::testing::Values(8, 16, 64, 256)),
+                         [](const auto& info) {
+                           return "threads" + std::to_string(std::get<0>(info.param)) + "_tile" +
+                                  std::to_string(std::get<1>(info.param));
+                         });
+
+// Rendering twice with the same rasterizer and configuration is identical too.
+TEST(DeterminismRepeat, RenderingTwiceIsIdentical) {
+  const Planes a = render(2, 16), b = render(2, 16);
+  EXPECT_EQ(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(a.stencil.data(), b.stencil.data(), a.stencil.size()), 0);
+  EXPECT_EQ(std::memcmp(a.color.data(), b.color.data(), a.color.size() * sizeof(glm::vec4)), 0);
+}
+
+}  // namespace
+}  // namespace sl::raster::test

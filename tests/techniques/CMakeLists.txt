@@ -1,0 +1,6 @@
+add_executable(test_techniques
+  test_planar_shadow.cpp
+  test_unshadowed.cpp
+)
+target_link_libraries(test_techniques PRIVATE shadowlab_techniques GTest::gtest_main)
+gtest_discover_tests(test_techniques DISCOVERY_TIMEOUT 60)

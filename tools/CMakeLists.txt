@@ -1,0 +1,12 @@
+# tools/: the shadowlab command.
+add_library(shadowlab_cli STATIC
+  cli_common.cpp
+  render_command.cpp
+  bench_command.cpp
+)
+target_include_directories(shadowlab_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shadowlab_cli PUBLIC shadowlab_techniques CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(shadowlab_cli PUBLIC SHADOWLAB_VERSION="${PROJECT_VERSION}")
+
+add_executable(shadowlab shadowlab.cpp)
+target_link_libraries(shadowlab PRIVATE shadowlab_cli)

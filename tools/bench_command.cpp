@@ -1,0 +1,91 @@
+// shadowlab bench: one pass, K timed frames after a warm-up, one JSON line.
+// A benchmark, never a test: the figures go to README, not to assertions.
+#include <algorithm>
+#include <chrono>
+#include <thread>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/passes.h"
+#include "tools/cli_common.h"
+#include "tools/commands.h"
+#include "techniques/unshadowed.h"
+
+namespace sl::cli {
+
+namespace {
+
+struct BenchFlags {
+  ViewFlags view;
+  std::string pass = "depth";
+  int frames = 10;
+};
+
+int runBench(const BenchFlags& flags) {
+  if (flags.pass != "depth" && flags.pass != "lambert") {
+    throw UsageError("--pass: unknown pass '" + flags.pass + "' (depth or lambert)");
+  }
+  if (flags.frames < 1 || flags.frames > 100000) throw UsageError("--frames must be in [1, 100000]");
+  const Scene scene = loadScene(flags.view);
+  const FrameRequest request = makeRequest(scene, flags.view);
+  RenderContext context({flags.view.threads, raster::kDefaultTileSize});
+  raster::Rasterizer& rasterizer = context.rasterizer;
+  Frame frame;
+  const std::vector<DrawItem> items = makeDrawList(scene);
+  const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
+
+  // The depth pass is drawn as a shadow map is: depth only, LESS, writes on.
+  raster::Framebuffer depthTarget({request.width, request.height, 0, true, false});
+  raster::RenderState depthState;
+  depthState.depth.testEnabled = true;
+  const UnshadowedTechnique lambert;
+  auto runOnce = [&] {
+    if (flags.pass == "depth") {
+      rasterizer.clear(depthTarget, {});
+      drawDepthOnly(rasterizer, depthTarget, items, clipFromWorld, depthState);
+    } else {
+      lambert.render(context, request, lambert.parse(), frame);
+    }
+  };
+  runOnce();  // warm-up: page in buffers, start the workers
+  std::vector<double> ms;
+  for (int i = 0; i < flags.frames; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    runOnce();
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t n = sorted.size();
+  const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  const nlohmann::ordered_json line = {
+      {"pass", flags.pass},
+      {"scene", flags.view.scenePath.empty() ? "default" : flags.view.scenePath},
+      {"width", request.width},
+      {"height", request.height},
+      {"triangles", scene.triangleCount()},
+      {"threads", flags.view.threads > 0 ? flags.view.threads : int(std::thread::hardware_concurrency())},
+      {"frames", flags.frames},
+      {"median_ms", median},
+      {"min_ms", sorted.front()},
+      {"max_ms", sorted.back()},
+  };
+  std::cout << line.dump() << "\n";
+  printSceneNotes(scene);
+  return 0;
+}
+
+}  // namespace
+
+Run addBenchCommand(CLI::App& app) {
+  auto flags = std::make_shared<BenchFlags>();
+  CLI::App* command = app.add_subcommand("bench", "time one pass over K frames and print one JSON line");
+  addViewFlags(*command, flags->view);
+  command->add_option("--pass", flags->pass, "depth (depth-only, as a shadow map) or lambert (the unshadowed camera pass)")
+      ->capture_default_str();
+  command->add_option("--frames", flags->frames, "timed frames after one warm-up")->capture_default_str();
+  return [command, flags] { return command->parsed() ? runBench(*flags) : -1; };
+}
+
+}  // namespace sl::cli
