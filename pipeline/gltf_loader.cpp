@@ -24,7 +24,7 @@ namespace {
 
 // ---- Parsing -------------------------------------------------------------------
 
-// GLB by extension, else by its magic "glTF" (glTF 2.0 §4.3).
+// GLB by extension, else by its magic "glTF" (glTF 2.0 §4, GLB file format).
 bool isBinary(const fs::path& file, const std::vector<unsigned char>& bytes) {
   std::string extension = file.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
@@ -35,10 +35,11 @@ bool isBinary(const fs::path& file, const std::vector<unsigned char>& bytes) {
 }
 
 // tinygltf's messages span lines; ours are one line.
-std::string oneLine(std::string text) {
-  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-  std::replace(text.begin(), text.end(), '\n', ';');
-  return text.empty() ? "no details given" : text;
+std::string oneLine(const std::string& text) {
+  std::string line;
+  for (char c : text) line += (c == '\n' || c == '\r') ? std::string("; ") : std::string(1, c);
+  while (!line.empty() && (line.back() == ' ' || line.back() == ';')) line.pop_back();
+  return line.empty() ? "no details given" : line;
 }
 
 tinygltf::Model parse(const fs::path& file, DeferredImages& images, std::vector<std::string>& log) {

@@ -218,7 +218,12 @@ void Rasterizer::finish() {
           const Chunk& chunk = w.chunks[c];
           for (uint32_t e = chunk.bins.offsets[size_t(tile)]; e < chunk.bins.offsets[size_t(tile) + 1]; ++e) {
             const SetupTriangle& t = chunk.triangles[chunk.bins.entries[e]];
-            rasterizeTriangle(w.exec, t, chunk.varyings.data() + t.varyingOffset, rect, fb, stats);
+            const float* varyings = chunk.varyings.data() + t.varyingOffset;
+            if (config_.referencePath) {
+              rasterizeTriangleReference(w.exec, t, varyings, rect, fb, stats);
+            } else {
+              rasterizeTriangle(w.exec, t, varyings, rect, fb, stats);
+            }
           }
         }
       }

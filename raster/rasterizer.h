@@ -79,6 +79,9 @@ struct DrawCall {
 struct RasterConfig {
   int threads = 0;                    // 0: one per hardware thread
   int tileSize = kDefaultTileSize;    // multiple of 8 in [8, 512]
+  // Use the per-pixel reference rasterization instead of the fast path
+  // (same bytes, slower; for tests and for debugging the fast path).
+  bool referencePath = false;
 };
 
 // Counters summed over tiles in a fixed order (deterministic).

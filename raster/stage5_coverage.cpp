@@ -13,15 +13,25 @@ struct Fragment {
   int64_t edge[3];  // unbiased edge function values (barycentric numerators)
 };
 
-float fragmentDepth(const DrawExecution& draw, const SetupTriangle& t, int x, int y) {
-  const double cx = x + double(kPixelCenterOffset), cy = y + double(kPixelCenterOffset);
-  float depth = float(t.depthAtV0 + t.dDepthDx * (cx - t.x0) + t.dDepthDy * (cy - t.y0));
+// The depth plane at a row, then at a pixel of that row. Both paths below
+// evaluate exactly these two expressions, so they agree bit for bit, and
+// neither depends on where a tile starts.
+double rowDepth(const SetupTriangle& t, int y) {
+  return t.depthAtV0 + t.dDepthDy * ((y + double(kPixelCenterOffset)) - t.y0);
+}
+
+float clampDepth(const DrawExecution& draw, double planeDepth) {
+  float depth = float(planeDepth);
   // Depth clamp clamps to the depth range (GL 4.5 §13.7). The depth buffer
   // is DEPTH_COMPONENT32F as ARB_depth_buffer_float defines it (values in
   // [0, 1], unlike NV_depth_buffer_float's unclamped range), so the offset
   // depth is clamped to [0, 1] before the test and the write.
   if (draw.setup.clip.depthClamp) depth = std::clamp(depth, draw.depthClampMin, draw.depthClampMax);
   return std::clamp(depth, 0.0f, 1.0f);
+}
+
+float fragmentDepth(const DrawExecution& draw, const SetupTriangle& t, int x, int y) {
+  return clampDepth(draw, rowDepth(t, y) + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
 }
 
 // Perspective-correct varyings (GL 4.5 §14.6.1 equation 14.9): weights are
@@ -101,7 +111,7 @@ void processFragment(const DrawExecution& draw, const SetupTriangle& t, const fl
 
 }  // namespace
 
-void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
+void rasterizeTriangleReference(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats) {
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
@@ -116,6 +126,94 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
         processFragment(draw, t, triangleVaryings, f, fb, stats);
       }
       for (int i = 0; i < 3; ++i) e[i] += t.stepX[i];
+    }
+  }
+}
+
+
+namespace {
+
+// ceil(a / b) and floor(a / b) for b > 0.
+int64_t ceilDiv(int64_t a, int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
+int64_t floorDivPositive(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// The covered pixels of row y within [xa, xb], exactly: each edge function
+// is affine in x, so "E_i(x) - bias_i >= 0" is a half-line of x found by one
+// integer division, and the span is the intersection of the three.
+bool coveredSpan(const SetupTriangle& t, int xa, int xb, int y, int& first, int& last) {
+  int64_t lo = xa, hi = xb;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t base = t.stepX[i] * xa + t.stepY[i] * y + t.offset[i] - t.bias[i];
+    const int64_t step = t.stepX[i];
+    if (step == 0) {
+      if (base < 0) return false;
+    } else if (step > 0) {
+      lo = std::max(lo, xa + ceilDiv(-base, step));
+    } else {
+      hi = std::min(hi, xa + floorDivPositive(base, -step));
+    }
+  }
+  first = int(lo);
+  last = int(hi);
+  return lo <= hi;
+}
+
+// Depth-only fragments (no shader to run, no stencil): the shadow-map pass.
+template <CompareFunc Func>
+void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, bool write,
+                   float* depthRow, RasterStats& stats) {
+  const double row = rowDepth(t, y);
+  uint64_t passed = 0;
+  for (int x = first; x <= last; ++x) {
+    const float depth = clampDepth(draw, row + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
+    if (compare<float>(Func, depth, depthRow[x])) {
+      if (write) depthRow[x] = depth;
+      ++passed;
+    }
+  }
+  stats.fragmentsPassed += passed;
+}
+
+using DepthOnlySpanFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, bool, float*, RasterStats&);
+
+DepthOnlySpanFn depthOnlySpanFor(CompareFunc func) {
+  switch (func) {
+    case CompareFunc::Never: return depthOnlySpan<CompareFunc::Never>;
+    case CompareFunc::Less: return depthOnlySpan<CompareFunc::Less>;
+    case CompareFunc::Equal: return depthOnlySpan<CompareFunc::Equal>;
+    case CompareFunc::LessEqual: return depthOnlySpan<CompareFunc::LessEqual>;
+    case CompareFunc::Greater: return depthOnlySpan<CompareFunc::Greater>;
+    case CompareFunc::NotEqual: return depthOnlySpan<CompareFunc::NotEqual>;
+    case CompareFunc::GreaterEqual: return depthOnlySpan<CompareFunc::GreaterEqual>;
+    case CompareFunc::Always: return depthOnlySpan<CompareFunc::Always>;
+  }
+  return depthOnlySpan<CompareFunc::Always>;
+}
+
+}  // namespace
+
+void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
+                       const TileRect& tile, Framebuffer& fb, RasterStats& stats) {
+  const DrawCall& call = *draw.call;
+  const bool runsShader = call.fragmentShader && (call.shaderMayDiscard || fb.colorTargetCount() > 0);
+  const bool stencilOn = call.state.stencil.enabled && fb.hasStencil();
+  const bool depthOn = call.state.depth.testEnabled && fb.hasDepth();
+  const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
+  const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
+  const DepthOnlySpanFn depthOnly =
+      !runsShader && !stencilOn && depthOn ? depthOnlySpanFor(call.state.depth.func) : nullptr;
+  for (int y = ya; y <= yb; ++y) {
+    int first = 0, last = -1;
+    if (!coveredSpan(t, xa, xb, y, first, last)) continue;
+    stats.fragmentsCovered += uint64_t(last - first + 1);
+    if (depthOnly) {
+      depthOnly(draw, t, first, last, y, call.state.depth.writeMask, fb.depth().data() + fb.pixelIndex(0, y), stats);
+      continue;
+    }
+    for (int x = first; x <= last; ++x) {
+      Fragment f{x, y, {}};
+      for (int i = 0; i < 3; ++i) f.edge[i] = t.stepX[i] * x + t.stepY[i] * y + t.offset[i];
+      processFragment(draw, t, triangleVaryings, f, fb, stats);
     }
   }
 }

@@ -23,7 +23,16 @@ struct DrawExecution {
   float depthClampMin = 0.0f, depthClampMax = 1.0f;
 };
 
+// The fast path: exact covered spans per row, and a specialised loop for
+// depth-only fragments.
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats);
+
+// The reference path: every pixel of the bounds tested on its own, every
+// fragment through the general per-fragment code. Slower, obviously right;
+// RasterConfig::referencePath selects it, and a test checks that both give
+// the same bytes.
+void rasterizeTriangleReference(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
+                                const TileRect& tile, Framebuffer& fb, RasterStats& stats);
 
 }  // namespace sl::raster

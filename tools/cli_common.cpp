@@ -24,7 +24,8 @@ void addViewFlags(CLI::App& command, ViewFlags& flags) {
   command.add_option("--near", flags.nearPlane, "near plane distance (world units)");
   command.add_option("--far", flags.farPlane, "far plane distance (world units; inf for infinite)");
   command.add_option("--light", flags.lights,
-                     "replace the scene's lights: point:X,Y,Z (position) or directional:X,Y,Z (direction of travel)");
+                     "replace the scene's lights: point:X,Y,Z (position) or directional:X,Y,Z (direction of travel); repeatable")
+      ->allow_extra_args(false);
   command.add_option("--threads", flags.threads, "worker threads; 0 = one per core")->capture_default_str();
 }
 

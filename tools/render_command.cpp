@@ -131,7 +131,7 @@ Run addRenderCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand("render", "render one frame of a scene with a technique");
   addViewFlags(*command, flags->view);
   command->add_option("--technique", flags->technique, "technique name (see 'shadowlab techniques')")->capture_default_str();
-  command->add_option("--set", flags->sets, "technique parameter KEY=VALUE (repeatable)");
+  command->add_option("--set", flags->sets, "technique parameter KEY=VALUE (repeatable)")->allow_extra_args(false);
   command->add_option("--out", flags->out, "output image: .png (8-bit sRGB) or .exr (linear float)")->required();
   command->add_option("--aov", flags->aov,
                       "extra outputs NAME=FILE,...: depth=.exr stencil=.png shadow=.exr position=.exr normal=.exr");

@@ -145,7 +145,7 @@ std::vector<uint8_t> GltfBuilder::glb() const {
   nlohmann::json doc = doc_;
   doc["buffers"][0] = {{"byteLength", bin_.size()}};
   std::string json = doc.dump();
-  while (json.size() % 4 != 0) json += ' ';  // §4.4.3: JSON chunk padded with spaces
+  while (json.size() % 4 != 0) json += ' ';  // glTF 2.0 §4: the JSON chunk is padded with spaces
   std::vector<uint8_t> bin = bin_;
   while (bin.size() % 4 != 0) bin.push_back(0);
 

@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 namespace sl {
@@ -19,8 +21,12 @@ using test::GltfBuilder;
 using test::TempDir;
 
 // Enough mutants to reach every header field and table of the small assets
-// many times over, few enough to run in about a second.
-constexpr int kMutantsPerAsset = 400;
+// many times over, few enough to run in about a second. Soak runs set
+// SHADOWLAB_MUTANTS (e.g. 20000, under ASan).
+int mutantsPerAsset() {
+  const char* value = std::getenv("SHADOWLAB_MUTANTS");
+  return value ? std::max(1, std::atoi(value)) : 400;
+}
 
 GltfBuilder texturedCube() {
   TempDir dir;
@@ -52,7 +58,7 @@ TEST(GltfMutations, GlbByteFlipsLoadOrRefuse) {
   TempDir dir;
   const std::vector<uint8_t> original = texturedCube().glb();
   std::mt19937 random(20240601);  // fixed seed: the same mutants every run
-  for (int mutant = 0; mutant < kMutantsPerAsset; ++mutant) {
+  for (int mutant = 0; mutant < mutantsPerAsset(); ++mutant) {
     std::vector<uint8_t> bytes = original;
     const int flips = 1 + int(random() % 8);
     for (int k = 0; k < flips; ++k) bytes[random() % bytes.size()] = uint8_t(random());
@@ -79,7 +85,7 @@ TEST(GltfMutations, GltfNumberMutationsLoadOrRefuse) {
                                 "255",   "65535", "4294967295", "2147483647", "-2147483648", "18446744073709551615",
                                 "1e300", "0.5",   "1048576",    "12",         "24"};
   std::mt19937 random(7);
-  for (int mutant = 0; mutant < kMutantsPerAsset; ++mutant) {
+  for (int mutant = 0; mutant < mutantsPerAsset(); ++mutant) {
     const size_t start = numberStarts[random() % numberStarts.size()];
     size_t end = start + 1;
     while (end < json.size() && (std::isdigit(static_cast<unsigned char>(json[end])) || json[end] == '.' ||

@@ -49,7 +49,7 @@ const std::map<std::string, ExpectedRefusal> kExpectedRefusals = {
     {"base/data/root/unused_objects.gltf", kBufferWithoutUri},
 };
 
-// The JSON of a .gltf, or the JSON chunk of a .glb (glTF 2.0 §4.4).
+// The JSON of a .gltf, or the JSON chunk of a .glb (glTF 2.0 §4).
 std::optional<json> assetJson(const fs::path& file) {
   const std::vector<uint8_t> bytes = test::readBytes(file);
   std::string text(bytes.begin(), bytes.end());

@@ -23,6 +23,7 @@ struct SceneDraw {
   RenderState state;
   Geometry geometry;
   bool discard = false;
+  bool depthOnly = false;
 };
 
 std::vector<SceneDraw> buildScene() {
@@ -44,7 +45,7 @@ std::vector<SceneDraw> buildScene() {
     return g;
   };
 
-  std::vector<SceneDraw> draws(4);
+  std::vector<SceneDraw> draws(6);
   // 1: opaque, LEQUAL, stencil counts by facing.
   draws[0].state.depth = {true, CompareFunc::LessEqual, true, false};
   draws[0].state.stencil.enabled = true;
@@ -72,6 +73,14 @@ std::vector<SceneDraw> buildScene() {
   draws[3].state.blend = BlendState::alpha();
   draws[3].discard = true;
   draws[3].geometry = randomTriangles(400);
+  // 5 and 6: depth only (no shader), as a shadow-map pass: the fast path's
+  // specialised loop, with LESS and with GREATER_EQUAL and clamp.
+  draws[4].state.depth = {true, CompareFunc::Less, true, false};
+  draws[4].depthOnly = true;
+  draws[4].geometry = randomTriangles(500);
+  draws[5].state.depth = {true, CompareFunc::GreaterEqual, true, true};
+  draws[5].depthOnly = true;
+  draws[5].geometry = randomTriangles(300);
   return draws;
 }
 
@@ -82,9 +91,9 @@ struct Planes {
   RasterStats stats;
 };
 
-Planes render(int threads, int tileSize) {
+Planes render(int threads, int tileSize, bool referencePath = false) {
   static const std::vector<SceneDraw> scene = buildScene();
-  Rasterizer rast(RasterConfig{threads, tileSize});
+  Rasterizer rast(RasterConfig{threads, tileSize, referencePath});
   Framebuffer fb = makeFramebuffer(kW, kH);
   clearAll(rast, fb, glm::vec4(0.1f, 0.2f, 0.3f, 0.5f), 1.0f, 0x40);
   for (const SceneDraw& d : scene) {
@@ -101,6 +110,7 @@ Planes render(int threads, int tileSize) {
         return true;
       };
     }
+    if (d.depthOnly) shader = nullptr;
     DrawCall call = makeDraw(d.state, d.geometry, std::move(shader), 4);
     call.shaderMayDiscard = d.discard;
     rast.draw(fb, std::move(call));
@@ -145,6 +155,21 @@ INSTANTIATE_TEST_SUITE_P(ThreadsAndTiles, Determinism,
                            return "threads" + std::to_string(std::get<0>(info.param)) + "_tile" +
                                   std::to_string(std::get<1>(info.param));
                          });
+
+// The per-pixel reference rasterization and the fast path (covered spans,
+// depth-only loop) give the same bytes and statistics (STYLE.md habit 7).
+TEST(ReferencePath, FastPathMatchesReferenceBitForBit) {
+  const Planes& fast = reference();
+  for (const int tileSize : {8, 64}) {
+    const Planes ref = render(2, tileSize, true);
+    EXPECT_EQ(std::memcmp(fast.depth.data(), ref.depth.data(), ref.depth.size() * sizeof(float)), 0) << "depth";
+    EXPECT_EQ(std::memcmp(fast.stencil.data(), ref.stencil.data(), ref.stencil.size()), 0) << "stencil";
+    EXPECT_EQ(std::memcmp(fast.color.data(), ref.color.data(), ref.color.size() * sizeof(glm::vec4)), 0) << "color";
+    EXPECT_EQ(fast.stats.fragmentsCovered, ref.stats.fragmentsCovered);
+    EXPECT_EQ(fast.stats.fragmentsPassed, ref.stats.fragmentsPassed);
+    EXPECT_EQ(fast.stats.stencilWrites, ref.stats.stencilWrites);
+  }
+}
 
 // Rendering twice with the same rasterizer and configuration is identical too.
 TEST(DeterminismRepeat, RenderingTwiceIsIdentical) {

@@ -110,6 +110,10 @@ grep -q "input" "$work/stderr" && pass || fail "the message names the input: $(c
 [[ $(sha256sum <"$work/box-scene.exr") == "$sum" ]] && pass || fail "input file was changed"
 # An existing output is replaced whole, never left half-written.
 expect_ok "render box" render "$work/box.glb" --width 32 --height 32 --out "$work/box.png"
+# Repeatable flags take one value each: the scene after them is still the scene.
+expect_ok "scene after --light and --set" render --technique planar-shadow --light point:1,5,1 --set offset_units=-2 \
+  "$work/box.glb" --width 32 --height 32 --out "$work/box2.png"
+grep -q "no camera in scene" "$work/stderr" && pass || fail "the scene positional was taken by --light"
 
 echo "cli: $passed passed, $failed failed"
 [[ $failed -eq 0 ]]

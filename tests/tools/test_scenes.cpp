@@ -52,7 +52,9 @@ TEST_P(SceneRender, BothTechniquesDrawTheScene) {
     }
     // The default camera frames the scene's bounds: it fills a good part of the image.
     EXPECT_GT(covered, frame.color.size() / 50) << name;
-    if (std::string(name) == "unshadowed") EXPECT_EQ(shadowed, 0u);
+    if (std::string(name) == "unshadowed") {
+      EXPECT_EQ(shadowed, 0u);
+    }
     // A scene that is one plane is its own receiver with nothing above it;
     // every other scene, seen by the default camera, shows some shadow.
     const bool onlyAPlane = scene.meshes.size() == 1 && planeOfMesh(scene.meshes[0]);
