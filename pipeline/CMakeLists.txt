@@ -14,6 +14,7 @@ add_library(shadowlab_pipeline STATIC
   gltf_objects.cpp
   passes.cpp
   render_context.cpp
+  blended_pass.cpp
 )
 target_include_directories(shadowlab_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shadowlab_pipeline

@@ -24,10 +24,22 @@ std::vector<glm::vec3> computeFaceNormals(const MeshInstance& mesh) {
   return normals;
 }
 
-// Varyings of the G-buffer pass.
-constexpr int kVaryingPosition = 0, kVaryingNormal = 3, kVaryingUv = 6, kGBufferVaryings = 8;
+constexpr int kVaryingPosition = kSurfaceVaryingPosition, kVaryingNormal = kSurfaceVaryingNormal,
+              kVaryingUv = kSurfaceVaryingUv;
 
 }  // namespace
+
+raster::VertexShader surfaceVertexShader(const MeshInstance& mesh, const glm::mat4& clipFromWorld) {
+  const bool hasUv = !mesh.texcoords.empty();
+  return [&mesh, clipFromWorld, hasUv](uint32_t i, VertexOut& out) {
+    const glm::vec3& p = mesh.positions[i];
+    out.clip = clipFromWorld * glm::vec4(p, 1.0f);
+    const glm::vec3& n = mesh.normals[i];
+    const glm::vec2 uv = hasUv ? mesh.texcoords[i] : glm::vec2(0.0f);
+    const float v[kSurfaceVaryingCount] = {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y};
+    std::copy(v, v + kSurfaceVaryingCount, out.varyings.begin());
+  };
+}
 
 DrawItem makeDrawItem(const MeshInstance& mesh, const Material& material, int32_t meshId) {
   DrawItem item;
@@ -70,22 +82,15 @@ void drawGBuffer(raster::Rasterizer& rasterizer, raster::Framebuffer& gbuffer, s
                  const glm::mat4& clipFromWorld, const glm::vec3& eyeWorld, const StateAdjuster& adjust) {
   rasterizer.clear(gbuffer, {});
   for (const DrawItem& item : items) {
+    if (item.material->alphaMode == Material::AlphaMode::Blend) continue;
     const MeshInstance& mesh = *item.mesh;
     DrawCall call;
     call.state = opaqueSurfaceState(*item.material);
     if (adjust) adjust(item, call.state);
     call.vertexCount = uint32_t(mesh.positions.size());
     call.indices = mesh.indices;
-    call.varyingCount = kGBufferVaryings;
-    const bool hasUv = !mesh.texcoords.empty();
-    call.vertexShader = [&mesh, clipFromWorld, hasUv](uint32_t i, VertexOut& out) {
-      const glm::vec3& p = mesh.positions[i];
-      out.clip = clipFromWorld * glm::vec4(p, 1.0f);
-      const glm::vec3& n = mesh.normals[i];
-      const glm::vec2 uv = hasUv ? mesh.texcoords[i] : glm::vec2(0.0f);
-      const float v[kGBufferVaryings] = {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y};
-      std::copy(v, v + kGBufferVaryings, out.varyings.begin());
-    };
+    call.varyingCount = kSurfaceVaryingCount;
+    call.vertexShader = surfaceVertexShader(mesh, clipFromWorld);
     const Material& material = *item.material;
     const Texture* texture = item.baseColorTexture;
     const bool masked = material.alphaMode == Material::AlphaMode::Mask;
@@ -187,7 +192,6 @@ void shadeLambert(raster::Rasterizer& rasterizer, const raster::Framebuffer& gbu
   const auto& position = gbuffer.color(kGBufferPosition);
   const auto& shading = gbuffer.color(kGBufferShading);
   const size_t lightCount = lights.size();
-  const float weight = lightCount ? (1.0f - options.ambient) / float(lightCount) : 0.0f;
   const int width = frame.width;
   rasterizer.parallelFor(frame.height, [&](int y) {
   for (size_t p = size_t(y) * size_t(width), end = p + size_t(width); p < end; ++p) {
@@ -195,16 +199,22 @@ void shadeLambert(raster::Rasterizer& rasterizer, const raster::Framebuffer& gbu
       frame.color[p] = options.background;
       continue;
     }
-    const glm::vec3 pWorld(position[p]);
-    const glm::vec3 n(shading[p]);
-    float irradiance = options.ambient;
-    for (size_t l = 0; l < lightCount; ++l) {
-      const float nDotL = std::max(0.0f, glm::dot(n, directionToLight(lights[l], pWorld)));
-      irradiance += weight * frame.visibility[p * lightCount + l] * nDotL * spotFactor(lights[l], pWorld);
-    }
+    const float irradiance = lambertIrradiance(lights, glm::vec3(position[p]), glm::vec3(shading[p]),
+                                               frame.visibility.data() + p * lightCount, options.ambient);
     frame.color[p] = glm::vec4(glm::vec3(albedo[p]) * irradiance, 1.0f);
   }
   });
+}
+
+float lambertIrradiance(std::span<const Light> lights, const glm::vec3& pWorld, const glm::vec3& normal,
+                        const float* visibility, float ambient) {
+  const float weight = lights.empty() ? 0.0f : (1.0f - ambient) / float(lights.size());
+  float irradiance = ambient;
+  for (size_t l = 0; l < lights.size(); ++l) {
+    const float nDotL = std::max(0.0f, glm::dot(normal, directionToLight(lights[l], pWorld)));
+    irradiance += weight * (visibility ? visibility[l] : 1.0f) * nDotL * spotFactor(lights[l], pWorld);
+  }
+  return irradiance;
 }
 
 }  // namespace sl

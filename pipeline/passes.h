@@ -37,6 +37,14 @@ std::vector<DrawItem> makeDrawList(const Scene& scene);
 // floor, for example), with the given id.
 DrawItem makeDrawItem(const MeshInstance& mesh, const Material& material, int32_t meshId);
 
+// The varyings of a surface pass: world position, shading normal, TEXCOORD_0.
+inline constexpr int kSurfaceVaryingPosition = 0, kSurfaceVaryingNormal = 3, kSurfaceVaryingUv = 6,
+                     kSurfaceVaryingCount = 8;
+
+// The vertex shader of a surface pass: clip position plus those varyings.
+// The mesh must outlive the draw.
+raster::VertexShader surfaceVertexShader(const MeshInstance& mesh, const glm::mat4& clipFromWorld);
+
 // GL state for an opaque surface of this material: depth test LESS with
 // writes, back faces culled unless the material is double-sided (glTF 2.0
 // §3.9.5), counter-clockwise front faces.
@@ -59,7 +67,9 @@ using StateAdjuster = std::function<void(const DrawItem& item, raster::RenderSta
 
 // Clears the G-buffer (gbufferDesc), then draws the items into it as seen through
 // clipFromWorld from eyeWorld. Alpha-masked materials discard below their
-// cutoff (glTF 2.0 §3.9.4); blended materials are drawn as opaque here.
+// cutoff (glTF 2.0 §3.9.4); blended materials are left out: they are not the
+// surface a technique shades, and are drawn over the result by
+// drawBlendedSurfaces (pipeline/blended_pass.h).
 void drawGBuffer(raster::Rasterizer& rasterizer, raster::Framebuffer& gbuffer, std::span<const DrawItem> items,
                  const glm::mat4& clipFromWorld, const glm::vec3& eyeWorld, const StateAdjuster& adjust = {});
 
@@ -81,8 +91,13 @@ struct ShadingOptions {
   glm::vec4 background{0.55f, 0.62f, 0.72f, 1.0f};
 };
 void shadeLambert(raster::Rasterizer& rasterizer, const raster::Framebuffer& gbuffer, std::span<const Light> lights,
-                  Frame& frame,
-                  const ShadingOptions& options = {});
+                  Frame& frame, const ShadingOptions& options = {});
+
+// The irradiance factor of that shading at one point: ambient + (1 - ambient)
+// * mean over lights of visibility[l] * max(0, n . l) * spot factor.
+// visibility may be nullptr (every light visible).
+float lambertIrradiance(std::span<const Light> lights, const glm::vec3& pWorld, const glm::vec3& normal,
+                        const float* visibility, float ambient);
 
 // Unit vector from a surface point towards the light, and whether the point
 // is inside the light's cone and range (spot and point lights).

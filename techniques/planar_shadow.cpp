@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "pipeline/errors.h"
+#include "pipeline/blended_pass.h"
 #include "pipeline/passes.h"
 #include "techniques/unshadowed.h"
 
@@ -191,6 +192,7 @@ void PlanarShadowTechnique::render(RenderContext& context, const FrameRequest& r
   }
   if (lightCount == 0) frame.stencil = stencil;
   shadeLambert(rasterizer, gbuffer, request.lights, frame);
+  drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
 }
 
 }  // namespace sl

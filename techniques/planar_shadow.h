@@ -16,7 +16,8 @@
 //      it 2, the next ones fail EQUAL 1. Two user clip planes keep only the
 //      parts of occluders between the plane and the light: the rest would
 //      project as false "anti-shadows".
-//   3. Visibility 0 where the stencil is 2, then deferred shading.
+//   3. Visibility 0 where the stencil is 2, then deferred shading, then the
+//      blended materials drawn over it (pipeline/blended_pass.h).
 // Parameters: plane (node name; default: the lowest large horizontal planar
 // mesh, else a floor under the scene's bounds, drawn), offset_factor and
 // offset_units (GL polygon offset of pass 2).

@@ -1,5 +1,6 @@
 #include "techniques/unshadowed.h"
 
+#include "pipeline/blended_pass.h"
 #include "pipeline/passes.h"
 
 namespace sl {
@@ -15,10 +16,12 @@ void UnshadowedTechnique::render(RenderContext& context, const FrameRequest& req
   // Pass 1: G-buffer from the camera.
   const std::vector<DrawItem> items = makeDrawList(*request.scene);
   raster::Framebuffer& gbuffer = context.framebuffers.get("gbuffer", gbufferDesc(request.width, request.height));
-  drawGBuffer(rasterizer, gbuffer, items, cameraClipFromWorld(request), request.camera.eye);
+  const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
+  drawGBuffer(rasterizer, gbuffer, items, clipFromWorld, request.camera.eye);
   // Pass 2: shading, every light visible.
   frameFromGBuffer(rasterizer, gbuffer, int(request.lights.size()), frame);
   shadeLambert(rasterizer, gbuffer, request.lights, frame);
+  drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
 }
 
 }  // namespace sl

@@ -1,7 +1,7 @@
 // unshadowed: Lambert diffuse plus ambient, every light visible everywhere.
 //
 // Passes: (1) G-buffer of the scene from the camera; (2) deferred Lambert
-// shading with visibility 1. The baseline every shadow technique is compared
+// shading with visibility 1; (3) blended materials drawn over it. The baseline every shadow technique is compared
 // against: its diff report shows every shadowed pixel as a false light.
 #pragma once
 

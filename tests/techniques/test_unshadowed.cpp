@@ -83,3 +83,57 @@ TEST(GBuffer, PositionsLieOnThePixelRays) {
 
 }  // namespace
 }  // namespace sl
+
+namespace sl {
+namespace {
+
+MeshInstance horizontalQuad(const char* name, float y, float half, int material) {
+  MeshInstance quad;
+  quad.name = name;
+  quad.materialIndex = material;
+  // Counter-clockwise seen from above (+Y).
+  quad.positions = {{-half, y, -half}, {-half, y, half}, {half, y, half}, {half, y, -half}};
+  quad.normals.assign(4, glm::vec3(0, 1, 0));
+  quad.indices = {0, 1, 2, 0, 2, 3};
+  quad.updateBounds();
+  return quad;
+}
+
+// A half-transparent red quad over a grey floor: the G-buffer sees the
+// floor, and the color is "over" of the lit quad on the lit floor.
+TEST(BlendedMaterials, AreDrawnOverTheShadedFrameAndLeftOutOfTheGBuffer) {
+  Scene scene;
+  Material grey, red;
+  grey.baseColorFactor = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+  red.baseColorFactor = glm::vec4(1.0f, 0.0f, 0.0f, 0.5f);
+  red.alphaMode = Material::AlphaMode::Blend;
+  scene.materials = {grey, red};
+  scene.meshes = {horizontalQuad("floor", 0.0f, 4.0f, 0), horizontalQuad("glass", 1.0f, 1.0f, 1)};
+  scene.updateBounds();
+  Camera camera;
+  camera.eye = {0.0f, 6.0f, 0.0f};
+  camera.up = {0.0f, 0.0f, -1.0f};
+  camera.target = {0.0f, 0.0f, 0.0f};
+  camera.nearPlane = 0.1f;
+  camera.farPlane = 100.0f;
+  scene.cameras = {camera};
+  Light sun;
+  sun.type = Light::Type::Directional;
+  sun.direction = {0.0f, -1.0f, 0.0f};
+  scene.lights = {sun};
+  FrameRequest request = test::smallRequest(scene, 32, 32);
+  RenderContext context({1, 16});
+  const Frame frame = findTechnique("unshadowed")->render(context, request, findTechnique("unshadowed")->parse());
+  const size_t centre = 16 * 32 + 16;
+  EXPECT_EQ(frame.meshId[centre], 0) << "the G-buffer shows the floor under the glass";
+  // Both surfaces face the sun head on: irradiance 1.
+  const glm::vec3 floorColor(0.5f), glassColor(1.0f, 0.0f, 0.0f);
+  const glm::vec3 expected = 0.5f * glassColor + 0.5f * floorColor;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(frame.color[centre][c], expected[c], 1e-5f);
+  // A corner pixel sees the floor alone.
+  const size_t corner = 2 * 32 + 2;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(frame.color[corner][c], floorColor[c], 1e-5f);
+}
+
+}  // namespace
+}  // namespace sl
