@@ -106,6 +106,52 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, Chunk& chunk) {
   binChunk(grid, chunk.triangles, chunk.bins);
 }
 
+// --debug-pixel: the pixel's buffers before and after each triangle.
+struct PixelSnapshot {
+  bool valid = false;
+  float depth = 0.0f;
+  int stencil = -1;
+  glm::vec4 color{0.0f};
+};
+
+PixelSnapshot snapshot(const Framebuffer& fb, int x, int y) {
+  PixelSnapshot s;
+  if (x < 0 || y < 0 || x >= fb.width() || y >= fb.height()) return s;
+  const size_t p = fb.pixelIndex(x, y);
+  s.valid = true;
+  if (fb.hasDepth()) s.depth = fb.depth()[p];
+  if (fb.hasStencil()) s.stencil = fb.stencil()[p];
+  if (fb.colorTargetCount() > 0) s.color = fb.color(0)[p];
+  return s;
+}
+
+// One line for a triangle whose bounds hold the pixel: its edge functions
+// there (exact, unbiased), whether the centre is covered under the top-left
+// rule, and what the triangle changed.
+void traceTriangle(const SetupTriangle& t, size_t draw, int x, int y, const PixelSnapshot& before,
+                   const PixelSnapshot& after, std::vector<std::string>& log) {
+  if (!before.valid || x < t.minX || x > t.maxX || y < t.minY || y > t.maxY) return;
+  std::string line = "  draw " + std::to_string(draw) + " primitive " + std::to_string(t.primitiveId) +
+                     (t.frontFacing ? " front" : " back") + " edges";
+  bool covered = true;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t e = t.stepX[i] * x + t.stepY[i] * y + t.offset[i];
+    covered &= e - t.bias[i] >= 0;
+    line += ' ';
+    line += std::to_string(e);
+    if (!t.bias[i]) line += "(top-left)";
+  }
+  line += covered ? " covered" : " not covered";
+  if (covered) {
+    line += "; depth " + std::to_string(before.depth) + " -> " + std::to_string(after.depth) + ", stencil " +
+            std::to_string(before.stencil) + " -> " + std::to_string(after.stencil) + ", color " +
+            std::to_string(before.color.r) + "," + std::to_string(before.color.g) + "," +
+            std::to_string(before.color.b) + " -> " + std::to_string(after.color.r) + "," +
+            std::to_string(after.color.g) + "," + std::to_string(after.color.b);
+  }
+  log.push_back(line);
+}
+
 }  // namespace
 
 struct Rasterizer::Impl {
@@ -212,6 +258,13 @@ void Rasterizer::finish() {
       const TileRect rect{tx * grid.tileSize, ty * grid.tileSize, std::min((tx + 1) * grid.tileSize, fb.width()),
                           std::min((ty + 1) * grid.tileSize, fb.height())};
       RasterStats& stats = tileStats[size_t(tile)];
+      const bool traced = config_.debugPixelX >= rect.x0 && config_.debugPixelX < rect.x1 &&
+                          config_.debugPixelY >= rect.y0 && config_.debugPixelY < rect.y1;
+      if (traced) {
+        debugLog_.push_back("batch " + std::to_string(batch_) + ": pixel (" + std::to_string(config_.debugPixelX) +
+                            ", " + std::to_string(config_.debugPixelY) + ") in tile " + std::to_string(tile) + " of a " +
+                            std::to_string(fb.width()) + "x" + std::to_string(fb.height()) + " framebuffer");
+      }
       for (size_t d = 0; d < drawCount; ++d) {
         const DrawWork& w = draws[d];
         for (size_t c = 0; c < w.chunkCount; ++c) {
@@ -219,10 +272,16 @@ void Rasterizer::finish() {
           for (uint32_t e = chunk.bins.offsets[size_t(tile)]; e < chunk.bins.offsets[size_t(tile) + 1]; ++e) {
             const SetupTriangle& t = chunk.triangles[chunk.bins.entries[e]];
             const float* varyings = chunk.varyings.data() + t.varyingOffset;
+            PixelSnapshot before;
+            if (traced) before = snapshot(fb, config_.debugPixelX, config_.debugPixelY);
             if (config_.referencePath) {
               rasterizeTriangleReference(w.exec, t, varyings, rect, fb, stats);
             } else {
               rasterizeTriangle(w.exec, t, varyings, rect, fb, stats);
+            }
+            if (traced) {
+              traceTriangle(t, d, config_.debugPixelX, config_.debugPixelY, before,
+                            snapshot(fb, config_.debugPixelX, config_.debugPixelY), debugLog_);
             }
           }
         }
@@ -234,6 +293,7 @@ void Rasterizer::finish() {
     // Release the draws' shaders (and what they captured) now.
     for (size_t d = 0; d < drawCount; ++d) draws[d].call = DrawCall{};
     for (const RasterStats& s : tileStats) stats_ += s;
+    ++batch_;
   });
 }
 

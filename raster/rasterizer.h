@@ -22,6 +22,7 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -82,6 +83,10 @@ struct RasterConfig {
   // Use the per-pixel reference rasterization instead of the fast path
   // (same bytes, slower; for tests and for debugging the fast path).
   bool referencePath = false;
+  // Trace one pixel (column, row from the top) through every triangle that
+  // may touch it: its edge functions, coverage, and the stencil, depth and
+  // color before and after. Read the trace with debugLog(). -1: off.
+  int debugPixelX = -1, debugPixelY = -1;
 };
 
 // Counters summed over tiles in a fixed order (deterministic).
@@ -120,12 +125,17 @@ class Rasterizer {
   const RasterConfig& config() const { return config_; }
   // Totals since construction or the last resetStats().
   const RasterStats& stats() const { return stats_; }
+  // The trace of RasterConfig's debug pixel, one line per event, in the
+  // order the pixel saw them (deterministic: one tile holds the pixel).
+  const std::vector<std::string>& debugLog() const { return debugLog_; }
   void resetStats() { stats_ = {}; }
 
  private:
   struct Impl;
   RasterConfig config_;
   RasterStats stats_;
+  std::vector<std::string> debugLog_;
+  uint64_t batch_ = 0;  // finish() calls that drew something, for the trace
   std::unique_ptr<Impl> impl_;
 };
 

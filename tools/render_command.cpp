@@ -1,5 +1,6 @@
 // shadowlab render: one technique, one frame, an image and optional AOVs.
 // shadowlab techniques: every technique with its parameters and defaults.
+#include <cstdio>
 #include <iostream>
 #include <map>
 
@@ -19,6 +20,7 @@ struct RenderFlags {
   std::vector<std::string> sets;
   std::string out;
   std::string aov;
+  std::string debugPixel;  // "X,Y"
 };
 
 ImageRgba8 toSrgb8(const Frame& frame) {
@@ -86,6 +88,18 @@ std::vector<std::pair<std::string, std::filesystem::path>> parseAovs(const std::
   return aovs;
 }
 
+// "X,Y" within the image, as integers.
+std::pair<int, int> parsePixel(const std::string& text, int width, int height) {
+  int x = -1, y = -1;
+  char comma = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &x, &comma, &y, &extra) != 3 || comma != ',' || x < 0 || y < 0 ||
+      x >= width || y >= height) {
+    throw UsageError("--debug-pixel '" + text + "' is not X,Y inside the " + std::to_string(width) + "x" +
+                     std::to_string(height) + " image");
+  }
+  return {x, y};
+}
+
 int runRender(const RenderFlags& flags) {
   const Technique* technique = findTechnique(flags.technique);
   if (!technique) throw UsageError("unknown technique '" + flags.technique + "' (see 'shadowlab techniques')");
@@ -108,7 +122,13 @@ int runRender(const RenderFlags& flags) {
   for (const auto& aov : aovs) {
     if (aov.first == "shadow" && request.lights.empty()) throw UsageError("--aov shadow: the scene has no light");
   }
-  RenderContext context({flags.view.threads, raster::kDefaultTileSize});
+  raster::RasterConfig config{flags.view.threads, raster::kDefaultTileSize};
+  if (!flags.debugPixel.empty()) {
+    const auto [x, y] = parsePixel(flags.debugPixel, request.width, request.height);
+    config.debugPixelX = x;
+    config.debugPixelY = y;
+  }
+  RenderContext context(config);
   const Frame frame = technique->render(context, request, parameters);
 
   const std::filesystem::path out(flags.out);
@@ -121,6 +141,7 @@ int runRender(const RenderFlags& flags) {
   }
   for (const auto& [name, path] : aovs) writeAov(name, path, frame);
   printSceneNotes(scene);
+  for (const std::string& line : context.rasterizer.debugLog()) std::cerr << "shadowlab: debug: " << line << "\n";
   return 0;
 }
 
@@ -133,6 +154,8 @@ Run addRenderCommand(CLI::App& app) {
   command->add_option("--technique", flags->technique, "technique name (see 'shadowlab techniques')")->capture_default_str();
   command->add_option("--set", flags->sets, "technique parameter KEY=VALUE (repeatable)")->allow_extra_args(false);
   command->add_option("--out", flags->out, "output image: .png (8-bit sRGB) or .exr (linear float)")->required();
+  command->add_option("--debug-pixel", flags->debugPixel,
+                      "X,Y: print that pixel's path through coverage, stencil and depth in every pass");
   command->add_option("--aov", flags->aov,
                       "extra outputs NAME=FILE,...: depth=.exr stencil=.png shadow=.exr position=.exr normal=.exr");
   return [command, flags] { return command->parsed() ? runRender(*flags) : -1; };

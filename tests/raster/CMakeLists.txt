@@ -7,6 +7,7 @@ add_executable(test_raster
   test_blend.cpp
   test_clip.cpp
   test_cull.cpp
+  test_debug_pixel.cpp
   test_depth.cpp
   test_determinism.cpp
   test_fill_rule.cpp

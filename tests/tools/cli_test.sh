@@ -60,6 +60,10 @@ done
 expect_ok "camera and light flags" render --technique planar-shadow --width 64 --height 48 --eye 8,6,8 --target 0,0,0 \
   --up 0,1,0 --fov 50 --near 0.5 --far 100 --light point:2,8,1 --light directional:-0.3,-1,-0.2 --out "$work/flags.png"
 expect_ok "infinite far" render --width 32 --height 32 --far inf --out "$work/inf.png"
+expect_ok "debug pixel" render --technique planar-shadow --width 64 --height 48 --debug-pixel 30,40 --out "$work/debug.png"
+grep -q "debug: batch 0: pixel (30, 40)" "$work/stderr" && grep -q "covered" "$work/stderr" && pass || fail "--debug-pixel traces"
+expect_error "debug pixel outside" "$work/debug2.png" render --width 64 --height 48 --debug-pixel 64,0 --out "$work/debug2.png"
+expect_error "debug pixel malformed" "$work/debug2.png" render --width 64 --height 48 --debug-pixel 3 --out "$work/debug2.png"
 expect_ok "bench depth" bench --pass depth --width 128 --height 128 --frames 2
 grep -q '"median_ms"' "$work/stdout" && grep -q '"pass":"depth"' "$work/stdout" && pass || fail "bench prints a JSON line"
 expect_ok "bench lambert" bench --pass lambert --width 64 --height 64 --frames 1
