@@ -190,20 +190,17 @@ void Rasterizer::draw(Framebuffer& target, DrawCall call) {
   impl_->queue.push_back(std::move(call));
 }
 
-void Rasterizer::finish() {
-  if (impl_->queue.empty()) return;
-  Framebuffer& fb = *impl_->target;
-  const TileGrid grid = makeTileGrid(fb.width(), fb.height(), config_.tileSize);
+namespace {
 
-  // Freeze every draw with its derived per-draw contexts. The work buffers
-  // are kept from one finish() to the next: reusing their memory avoids
-  // page faults that otherwise cost more than the rasterization itself.
-  std::vector<DrawWork>& draws = impl_->work;
-  const size_t drawCount = impl_->queue.size();
-  if (draws.size() < drawCount) draws.resize(drawCount);
-  for (size_t d = 0; d < drawCount; ++d) {
-    DrawWork& w = draws[d];
-    w.call = std::move(impl_->queue[d]);
+// Freezes the queued draws into work[0, drawCount) with their per-draw
+// contexts. The work buffers are kept from one finish() to the next: reusing
+// their memory avoids page faults that otherwise cost more than the
+// rasterization itself.
+void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vector<DrawWork>& work) {
+  if (work.size() < queue.size()) work.resize(queue.size());
+  for (size_t d = 0; d < queue.size(); ++d) {
+    DrawWork& w = work[d];
+    w.call = std::move(queue[d]);
     w.exec.call = &w.call;
     w.exec.setup = makeSetupContext(w.call.state, w.call.varyingCount, fb.width(), fb.height());
     const DepthRange& range = w.call.state.depthRange;
@@ -213,10 +210,9 @@ void Rasterizer::finish() {
     w.triangleCount = uint32_t(corners / 3);
     w.vertices.resize(w.call.vertexCount);
     w.outcodes.resize(w.call.vertexCount);
-    const size_t chunkCount = (w.triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
-    if (w.chunks.size() < chunkCount) w.chunks.resize(chunkCount);
-    w.chunkCount = chunkCount;
-    for (size_t c = 0; c < chunkCount; ++c) {
+    w.chunkCount = (w.triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
+    if (w.chunks.size() < w.chunkCount) w.chunks.resize(w.chunkCount);
+    for (size_t c = 0; c < w.chunkCount; ++c) {
       Chunk& chunk = w.chunks[c];
       chunk.firstTriangle = uint32_t(c) * kTrianglesPerChunk;
       chunk.triangleCount = std::min(kTrianglesPerChunk, w.triangleCount - chunk.firstTriangle);
@@ -225,74 +221,95 @@ void Rasterizer::finish() {
       chunk.stats = {};
     }
   }
-  impl_->queue.clear();
-  impl_->target = nullptr;
+  queue.clear();
+}
 
-  struct Task { size_t draw; uint32_t index; };
-  impl_->arena.execute([&] {
-    // Stage 1: vertices, in parallel over fixed ranges of every draw.
-    std::vector<Task> vertexTasks;
-    for (size_t d = 0; d < drawCount; ++d)
-      for (uint32_t first = 0; first < draws[d].call.vertexCount; first += kVerticesPerTask) vertexTasks.push_back({d, first});
-    tbb::parallel_for(size_t(0), vertexTasks.size(), [&](size_t t) {
-      DrawWork& w = draws[vertexTasks[t].draw];
-      const uint32_t begin = vertexTasks[t].index, end = std::min(begin + kVerticesPerTask, w.call.vertexCount);
-      shadeVertices(w.call, begin, end, w.vertices);
-      for (uint32_t i = begin; i < end; ++i) w.outcodes[i] = vertexOutcode(w.exec.setup.clip, w.vertices[i]);
-    });
+struct Task {
+  size_t draw;
+  uint32_t index;
+};
 
-    // Stages 2 to 4: clip, set up and bin, in parallel over chunks.
-    std::vector<Task> chunkTasks;
-    for (size_t d = 0; d < drawCount; ++d)
-      for (uint32_t c = 0; c < draws[d].chunkCount; ++c) chunkTasks.push_back({d, c});
-    tbb::parallel_for(size_t(0), chunkTasks.size(), [&](size_t t) {
-      DrawWork& w = draws[chunkTasks[t].draw];
-      setupChunk(w, grid, w.chunks[chunkTasks[t].index]);
-    });
+// Stage 1: vertices, in parallel over fixed ranges of every draw.
+void shadeAllVertices(std::span<DrawWork> draws) {
+  std::vector<Task> tasks;
+  for (size_t d = 0; d < draws.size(); ++d)
+    for (uint32_t first = 0; first < draws[d].call.vertexCount; first += kVerticesPerTask) tasks.push_back({d, first});
+  tbb::parallel_for(size_t(0), tasks.size(), [&](size_t t) {
+    DrawWork& w = draws[tasks[t].draw];
+    const uint32_t begin = tasks[t].index, end = std::min(begin + kVerticesPerTask, w.call.vertexCount);
+    shadeVertices(w.call, begin, end, w.vertices);
+    for (uint32_t i = begin; i < end; ++i) w.outcodes[i] = vertexOutcode(w.exec.setup.clip, w.vertices[i]);
+  });
+}
 
-    // Stages 5 and 6: every tile walks draws, chunks and bins in submission
-    // order. Tiles are disjoint, so workers never touch the same pixel.
-    std::vector<RasterStats> tileStats(size_t(grid.tileCount()));
-    tbb::parallel_for(0, grid.tileCount(), [&](int tile) {
-      const int tx = tile % grid.tilesX, ty = tile / grid.tilesX;
-      const TileRect rect{tx * grid.tileSize, ty * grid.tileSize, std::min((tx + 1) * grid.tileSize, fb.width()),
-                          std::min((ty + 1) * grid.tileSize, fb.height())};
-      RasterStats& stats = tileStats[size_t(tile)];
-      const bool traced = config_.debugPixelX >= rect.x0 && config_.debugPixelX < rect.x1 &&
-                          config_.debugPixelY >= rect.y0 && config_.debugPixelY < rect.y1;
-      if (traced) {
-        debugLog_.push_back("batch " + std::to_string(batch_) + ": pixel (" + std::to_string(config_.debugPixelX) +
-                            ", " + std::to_string(config_.debugPixelY) + ") in tile " + std::to_string(tile) + " of a " +
-                            std::to_string(fb.width()) + "x" + std::to_string(fb.height()) + " framebuffer");
-      }
-      for (size_t d = 0; d < drawCount; ++d) {
-        const DrawWork& w = draws[d];
-        for (size_t c = 0; c < w.chunkCount; ++c) {
-          const Chunk& chunk = w.chunks[c];
-          for (uint32_t e = chunk.bins.offsets[size_t(tile)]; e < chunk.bins.offsets[size_t(tile) + 1]; ++e) {
-            const SetupTriangle& t = chunk.triangles[chunk.bins.entries[e]];
-            const float* varyings = chunk.varyings.data() + t.varyingOffset;
-            PixelSnapshot before;
-            if (traced) before = snapshot(fb, config_.debugPixelX, config_.debugPixelY);
-            if (config_.referencePath) {
-              rasterizeTriangleReference(w.exec, t, varyings, rect, fb, stats);
-            } else {
-              rasterizeTriangle(w.exec, t, varyings, rect, fb, stats);
-            }
-            if (traced) {
-              traceTriangle(t, d, config_.debugPixelX, config_.debugPixelY, before,
-                            snapshot(fb, config_.debugPixelX, config_.debugPixelY), debugLog_);
-            }
-          }
+// Stages 2 to 4: clip, set up and bin, in parallel over chunks.
+void setupAllChunks(std::span<DrawWork> draws, const TileGrid& grid) {
+  std::vector<Task> tasks;
+  for (size_t d = 0; d < draws.size(); ++d)
+    for (uint32_t c = 0; c < draws[d].chunkCount; ++c) tasks.push_back({d, c});
+  tbb::parallel_for(size_t(0), tasks.size(), [&](size_t t) {
+    DrawWork& w = draws[tasks[t].draw];
+    setupChunk(w, grid, w.chunks[tasks[t].index]);
+  });
+}
+
+// Stages 5 and 6 for one tile: it walks draws, chunks and bins in submission
+// order. Tiles are disjoint, so workers never touch the same pixel; only the
+// tile that holds the debug pixel writes to debugLog.
+void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid, Framebuffer& fb,
+                const RasterConfig& config, uint64_t batch, RasterStats& stats, std::vector<std::string>& debugLog) {
+  const int tx = tile % grid.tilesX, ty = tile / grid.tilesX;
+  const TileRect rect{tx * grid.tileSize, ty * grid.tileSize, std::min((tx + 1) * grid.tileSize, fb.width()),
+                      std::min((ty + 1) * grid.tileSize, fb.height())};
+  const int px = config.debugPixelX, py = config.debugPixelY;
+  const bool traced = px >= rect.x0 && px < rect.x1 && py >= rect.y0 && py < rect.y1;
+  if (traced) {
+    debugLog.push_back("batch " + std::to_string(batch) + ": pixel (" + std::to_string(px) + ", " +
+                        std::to_string(py) + ") in tile " + std::to_string(tile) + " of a " +
+                        std::to_string(fb.width()) + "x" + std::to_string(fb.height()) + " framebuffer");
+  }
+  for (size_t d = 0; d < draws.size(); ++d) {
+    const DrawWork& w = draws[d];
+    for (size_t c = 0; c < w.chunkCount; ++c) {
+      const Chunk& chunk = w.chunks[c];
+      for (uint32_t e = chunk.bins.offsets[size_t(tile)]; e < chunk.bins.offsets[size_t(tile) + 1]; ++e) {
+        const SetupTriangle& t = chunk.triangles[chunk.bins.entries[e]];
+        const float* varyings = chunk.varyings.data() + t.varyingOffset;
+        const PixelSnapshot before = traced ? snapshot(fb, px, py) : PixelSnapshot{};
+        if (config.referencePath) {
+          rasterizeTriangleReference(w.exec, t, varyings, rect, fb, stats);
+        } else {
+          rasterizeTriangle(w.exec, t, varyings, rect, fb, stats);
         }
+        if (traced) traceTriangle(t, d, px, py, before, snapshot(fb, px, py), debugLog);
       }
-    });
+    }
+  }
+}
 
-    for (size_t d = 0; d < drawCount; ++d)
-      for (size_t c = 0; c < draws[d].chunkCount; ++c) stats_ += draws[d].chunks[c].stats;
-    // Release the draws' shaders (and what they captured) now.
-    for (size_t d = 0; d < drawCount; ++d) draws[d].call = DrawCall{};
+}  // namespace
+
+void Rasterizer::finish() {
+  if (impl_->queue.empty()) return;
+  Framebuffer& fb = *impl_->target;
+  const TileGrid grid = makeTileGrid(fb.width(), fb.height(), config_.tileSize);
+  const size_t drawCount = impl_->queue.size();
+  freezeDraws(impl_->queue, fb, impl_->work);
+  impl_->target = nullptr;
+  const std::span<DrawWork> draws(impl_->work.data(), drawCount);
+
+  impl_->arena.execute([&] {
+    shadeAllVertices(draws);
+    setupAllChunks(draws, grid);
+    std::vector<RasterStats> tileStats(size_t(grid.tileCount()));
+    tbb::parallel_for(0, grid.tileCount(),
+                      [&](int tile) { renderTile(tile, draws, grid, fb, config_, batch_, tileStats[size_t(tile)], debugLog_); });
+    // Counters summed in a fixed order; then release the draws' shaders (and
+    // what they captured).
+    for (const DrawWork& w : draws)
+      for (size_t c = 0; c < w.chunkCount; ++c) stats_ += w.chunks[c].stats;
     for (const RasterStats& s : tileStats) stats_ += s;
+    for (DrawWork& w : draws) w.call = DrawCall{};
     ++batch_;
   });
 }
