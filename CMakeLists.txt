@@ -28,12 +28,26 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(embree 3 REQUIRED)
 
+# Sanitizers for every target (tools/sanitize.sh): e.g. "address;undefined".
+set(SHADOWLAB_SANITIZE "" CACHE STRING "sanitizers to build with, e.g. address;undefined")
+if(SHADOWLAB_SANITIZE)
+  list(JOIN SHADOWLAB_SANITIZE "," sanitizers)
+  add_compile_options(-fsanitize=${sanitizers} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${sanitizers})
+endif()
+
 # One library per folder; dependencies point one way:
 # raster <- pipeline <- techniques <- tools.
 add_subdirectory(raster)
 add_subdirectory(pipeline)
 add_subdirectory(techniques)
 add_subdirectory(tools)
+
+# libFuzzer targets (tools/fuzz.sh), clang only.
+option(SHADOWLAB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(SHADOWLAB_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 option(SHADOWLAB_TESTS "Build the test suite" ON)
 if(SHADOWLAB_TESTS)

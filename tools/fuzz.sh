@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang, ASan and UBSan in build-fuzz/ and
+# runs each for SECONDS (default 60), seeded with the shared scenes and the
+# glTF-Validator corpus. A crash leaves its input in build-fuzz/ and fails.
+#   usage: tools/fuzz.sh [SECONDS]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+shared=${SHADOWLAB_SHARED:-../shared}
+tools/setup.sh >/dev/null
+command -v clang++ >/dev/null || { echo "fuzz: clang++ is missing (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
+jobs=$(nproc 2>/dev/null || echo 2)
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADOWLAB_TESTS=OFF \
+  -DSHADOWLAB_FUZZ=ON -DSHADOWLAB_SANITIZE="address;undefined;fuzzer-no-link" >/dev/null
+cmake --build build-fuzz -j"$jobs" --target fuzz_gltf fuzz_raster
+
+# Seeds: the first byte chooses the parser (odd: .glb, even: .gltf).
+corpus=build-fuzz/corpus
+mkdir -p "$corpus/gltf" "$corpus/raster"
+if [[ -d $shared ]]; then
+  n=0
+  while IFS= read -r -d '' f; do
+    [[ $(stat -c %s "$f") -lt 300000 ]] || continue
+    case $f in *.glb) prefix='\001' ;; *) prefix='\000' ;; esac
+    { printf "$prefix"; cat "$f"; } >"$corpus/gltf/seed-$n"
+    n=$((n + 1))
+  done < <(find "$shared/scenes" "$shared/gltf-validator-corpus" \( -name '*.glb' -o -name '*.gltf' \) -print0 | sort -z)
+fi
+
+cd build-fuzz
+export ASAN_OPTIONS=detect_leaks=0
+./tests/fuzz/fuzz_gltf -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 corpus/gltf
+./tests/fuzz/fuzz_raster -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 corpus/raster

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Builds everything with AddressSanitizer and UndefinedBehaviorSanitizer in
+# build-sanitize/ and runs the whole test suite there.
+#   usage: tools/sanitize.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/setup.sh >/dev/null
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADOWLAB_SANITIZE="address;undefined"
+cmake --build build-sanitize -j"$jobs"
+# Leaks in third-party libraries' static initialisation are not ours to fix;
+# real leaks in our code still fail the run (detect_leaks stays on).
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
