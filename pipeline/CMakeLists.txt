@@ -21,3 +21,6 @@ target_link_libraries(shadowlab_pipeline
   PUBLIC glm::glm shadowlab_raster
   PRIVATE TinyGLTF::TinyGLTF PkgConfig::OpenImageIO fmt::fmt
 )
+
+add_subdirectory(truth)
+add_subdirectory(report)

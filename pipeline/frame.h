@@ -26,6 +26,11 @@ struct Frame {
   std::vector<glm::vec4> position;
   // Geometric (face) normal of the visible surface, facing the camera; w = 1 covered.
   std::vector<glm::vec4> normal;
+  // What the technique found between each pixel and each light, when it
+  // knows (a shadow map can store its casters' mesh ids): caster mesh id at
+  // [p * lightCount + l], -1 for none. Empty when the technique does not say.
+  // The diff report uses it to tell self-shadowing acne from other false shadow.
+  std::vector<int32_t> shadowCaster;
   // Which instance and triangle is visible, -1 for background (for the ground truth).
   std::vector<int32_t> meshId;
   std::vector<int32_t> primitiveId;

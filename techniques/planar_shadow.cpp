@@ -73,6 +73,18 @@ MeshInstance makeFloor(const Scene& scene) {
   return floor;
 }
 
+Material floorMaterial() {
+  Material material;
+  material.name = "planar_shadow_floor";
+  material.baseColorFactor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+  material.doubleSided = true;
+  return material;
+}
+
+bool findFloor(const Scene& scene, Receiver& receiver);
+
+// The named receiver, else the scene's floor, else a floor of our own (when
+// prepareScene was not called: the floor is then not in the scene).
 Receiver chooseReceiver(const Scene& scene, const ParameterSet& parameters) {
   Receiver receiver;
   const std::string named = parameters.text("plane");
@@ -85,8 +97,32 @@ Receiver chooseReceiver(const Scene& scene, const ParameterSet& parameters) {
     receiver.plane = *plane;
     return receiver;
   }
-  // The lowest planar, upward-facing mesh that spans at least a quarter of
-  // the scene's horizontal extent is the floor the scene already has.
+  if (findFloor(scene, receiver)) return receiver;
+  receiver.floor = makeFloor(scene);
+  receiver.meshId = int32_t(scene.meshes.size());
+  receiver.plane = glm::vec4(0, 1, 0, -scene.boundsMin.y);
+  receiver.floorMaterial = floorMaterial();
+  return receiver;
+}
+
+}  // namespace
+
+void PlanarShadowTechnique::prepareScene(Scene& scene, const ParameterSet& parameters) const {
+  Receiver receiver;
+  if (!parameters.text("plane").empty() || findFloor(scene, receiver)) return;
+  MeshInstance floor = makeFloor(scene);
+  floor.materialIndex = int(scene.materials.size());
+  scene.materials.push_back(floorMaterial());
+  scene.meshes.push_back(std::move(floor));
+  scene.updateBounds();
+  scene.log.push_back("planar-shadow: no floor in the scene: added 'planar_shadow_floor' under it");
+}
+
+namespace {
+
+// The lowest planar, upward-facing mesh that spans at least a quarter of
+// the scene's horizontal extent is the floor the scene already has.
+bool findFloor(const Scene& scene, Receiver& receiver) {
   const glm::vec3 extent = scene.boundsMax - scene.boundsMin;
   const float diagonal = glm::length(extent);
   float bestArea = 0.0f;
@@ -101,14 +137,7 @@ Receiver chooseReceiver(const Scene& scene, const ParameterSet& parameters) {
     receiver.meshId = int32_t(i);
     receiver.plane = *plane;
   }
-  if (receiver.meshId >= 0) return receiver;
-  receiver.floor = makeFloor(scene);
-  receiver.meshId = int32_t(scene.meshes.size());
-  receiver.plane = glm::vec4(0, 1, 0, -scene.boundsMin.y);
-  receiver.floorMaterial.name = "planar_shadow_floor";
-  receiver.floorMaterial.baseColorFactor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
-  receiver.floorMaterial.doubleSided = true;
-  return receiver;
+  return receiver.meshId >= 0;
 }
 
 constexpr uint8_t kReceiverMark = 1, kShadowMark = 2;

@@ -40,6 +40,8 @@ class PlanarShadowTechnique : public Technique {
   }
   std::vector<TechniqueParameter> parameters() const override;
   using Technique::render;
+  // Adds a floor under the scene when no receiver is named and none is found.
+  void prepareScene(Scene& scene, const ParameterSet& parameters) const override;
   void render(RenderContext& context, const FrameRequest& request, const ParameterSet& parameters,
               Frame& frame) const override;
 };

@@ -62,6 +62,10 @@ class Technique {
   ParameterSet parse(const std::vector<std::string>& assignments = {}) const {
     return ParameterSet(assignments, parameters(), name());
   }
+  // Adds to the scene what the technique draws that the scene lacks
+  // (planar-shadow's floor), before anything is rendered, so that the
+  // ground truth and the reports see the same geometry as the technique.
+  virtual void prepareScene(Scene& /*scene*/, const ParameterSet& /*parameters*/) const {}
   // Renders into `frame`, reusing its memory and the context's framebuffers.
   virtual void render(RenderContext& context, const FrameRequest& request, const ParameterSet& parameters,
                       Frame& frame) const = 0;

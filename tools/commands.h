@@ -13,5 +13,8 @@ using Run = std::function<int()>;
 Run addRenderCommand(CLI::App& app);
 Run addTechniquesCommand(CLI::App& app);
 Run addBenchCommand(CLI::App& app);
+Run addTruthCommand(CLI::App& app);
+Run addDiffCommand(CLI::App& app);
+Run addSweepCommand(CLI::App& app);
 
 }  // namespace sl::cli

@@ -117,7 +117,8 @@ int runRender(const RenderFlags& flags) {
     taken.push_back(path);
   }
 
-  const Scene scene = loadScene(flags.view);
+  Scene scene = loadScene(flags.view);
+  technique->prepareScene(scene, parameters);
   const FrameRequest request = makeRequest(scene, flags.view);
   for (const auto& aov : aovs) {
     if (aov.first == "shadow" && request.lights.empty()) throw UsageError("--aov shadow: the scene has no light");

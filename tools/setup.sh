@@ -10,7 +10,11 @@ packages=(
   libembree-dev libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools
   libtbb-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libjs-chart.js
 )
+# Debian's chromium (large) for tools/check_report.sh, the headless-browser
+# check of report pages: only on request, so that CI stays fast.
+if [[ ${SHADOWLAB_BROWSER:-0} == 1 ]]; then packages+=(chromium); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -119,5 +119,96 @@ expect_ok "scene after --light and --set" render --technique planar-shadow --lig
   "$work/box.glb" --width 32 --height 32 --out "$work/box2.png"
 grep -q "no camera in scene" "$work/stderr" && pass || fail "the scene positional was taken by --light"
 
+# --- shadowlab truth ------------------------------------------------------------
+expect_ok "truth" truth --width 96 --height 64 --out "$work/truth"
+for f in visibility.exr crossings.exr primary.exr summary.json; do
+  [[ -s $work/truth/$f ]] && pass || fail "truth wrote $f"
+done
+grep -q '"rays_per_second"' "$work/truth/summary.json" && grep -q '"mismatched"' "$work/truth/summary.json" \
+  && pass || fail "truth summary holds rays per second and mismatch counts"
+for threads in 1 2 3; do
+  expect_ok "truth threads $threads" truth --width 64 --height 48 --threads "$threads" --light-radius 0.2 \
+    --area-samples 4 --out "$work/truth-t$threads"
+done
+cmp -s "$work/truth-t1/visibility.exr" "$work/truth-t2/visibility.exr" \
+  && cmp -s "$work/truth-t1/visibility.exr" "$work/truth-t3/visibility.exr" \
+  && cmp -s "$work/truth-t1/crossings.exr" "$work/truth-t3/crossings.exr" \
+  && cmp -s "$work/truth-t1/primary.exr" "$work/truth-t3/primary.exr" \
+  && pass || fail "truth output differs between thread counts"
+expect_error "truth missing --out" "" truth
+expect_error "truth folder without parent" "$work/none/truth" truth --out "$work/none/truth"
+: >"$work/a-file"
+expect_error "truth --out is a file" "" truth --out "$work/a-file"
+expect_error "truth negative radius" "$work/truth-bad" truth --light-radius -1 --out "$work/truth-bad"
+expect_error "truth zero samples" "$work/truth-bad" truth --area-samples 0 --out "$work/truth-bad"
+expect_error "truth bad light" "$work/truth-bad" truth --light spot:1,2,3 --out "$work/truth-bad"
+expect_error "truth missing scene" "$work/truth-bad" truth "$work/missing.glb" --out "$work/truth-bad"
+
+# --- shadowlab diff and sweep ------------------------------------------------------
+for technique in unshadowed planar-shadow; do
+  expect_ok "diff $technique" diff --technique "$technique" --width 96 --height 54 --report "$work/diff-$technique"
+  for f in index.html metrics.json technique.png truth.png errors.png; do
+    [[ -s $work/diff-$technique/$f ]] && pass || fail "diff $technique wrote $f"
+  done
+  grep -q "diff-$technique/index.html" "$work/stdout" && [[ $(wc -l <"$work/stdout") -eq 1 ]] \
+    && pass || fail "diff prints one line naming the page: $(cat "$work/stdout")"
+  grep -q '"false_total"' "$work/diff-$technique/metrics.json" && grep -q "\"technique\": \"$technique\"" \
+    "$work/diff-$technique/metrics.json" && pass || fail "diff $technique metrics.json holds the figures"
+  ! grep -q -E 'https?://' "$work/diff-$technique/index.html" && grep -q 'data:image/png;base64,' \
+    "$work/diff-$technique/index.html" && pass || fail "diff $technique page is self-contained"
+done
+# unshadowed lights every pixel: the shadowed ones are false, so --fail-percent 0 fails with 1.
+"$shadowlab" diff --technique unshadowed --width 96 --height 54 --report "$work/diff-fail" --fail-percent 0 \
+  >/dev/null 2>&1
+[[ $? -eq 1 ]] && pass || fail "diff --fail-percent 0 on unshadowed exits 1"
+expect_ok "diff --fail-percent 100" diff --technique unshadowed --width 96 --height 54 --report "$work/diff-fail" \
+  --fail-percent 100
+expect_ok "diff same report again" diff --technique planar-shadow --width 96 --height 54 --report "$work/diff-planar-shadow"
+for threads in 1 2; do
+  expect_ok "diff threads $threads" diff --technique planar-shadow --width 96 --height 54 --threads "$threads" \
+    --report "$work/diff-t$threads"
+done
+cmp -s "$work/diff-t1/index.html" "$work/diff-t2/index.html" && cmp -s "$work/diff-t1/metrics.json" \
+  "$work/diff-t2/metrics.json" && pass || fail "diff report differs between thread counts"
+expect_ok "sweep" sweep --technique planar-shadow --param offset_units=-8:0:3 --width 96 --height 54 --quiet \
+  --report "$work/sweep"
+[[ ! -s $work/stderr ]] && pass || fail "sweep --quiet printed: $(cat "$work/stderr")"
+for f in index.html sweep.csv sweep.json; do [[ -s $work/sweep/$f ]] && pass || fail "sweep wrote $f"; done
+[[ $(wc -l <"$work/sweep/sweep.csv") -eq 4 ]] && head -1 "$work/sweep/sweep.csv" | grep -q '^offset_units,' \
+  && pass || fail "sweep.csv has a header and 3 rows"
+grep -q 'new Chart(' "$work/sweep/index.html" && ! grep -q -E '(src|href)="https?:' "$work/sweep/index.html" \
+  && pass || fail "sweep page inlines the chart"
+expect_ok "sweep with progress" sweep --technique planar-shadow --param offset_factor=-1:1:2 --width 64 --height 36 \
+  --report "$work/sweep2"
+grep -q "sweep 2/2" "$work/stderr" && pass || fail "sweep shows progress on stderr"
+
+expect_error "diff unknown technique" "$work/rep" diff --technique nope --report "$work/rep"
+expect_error "diff unknown parameter" "$work/rep" diff --technique planar-shadow --set nope=1 --report "$work/rep"
+expect_error "diff bad parameter value" "$work/rep" diff --technique planar-shadow --set offset_units=x --width 32 \
+  --height 32 --report "$work/rep"
+expect_error "diff missing report parent" "$work/none/rep" diff --technique unshadowed --report "$work/none/rep"
+expect_error "diff report is a file" "" diff --technique unshadowed --report "$work/a-file"
+expect_error "diff missing --report" "" diff --technique unshadowed
+expect_error "diff bad judged light" "$work/rep" diff --technique unshadowed --judge-light 7 --report "$work/rep"
+expect_error "diff bad fail percent" "$work/rep" diff --technique unshadowed --fail-percent 101 --report "$work/rep"
+expect_error "diff bad stencil count" "$work/rep" diff --technique unshadowed --stencil-count nope --report "$work/rep"
+expect_error "diff missing scene" "$work/rep" diff "$work/missing.glb" --technique unshadowed --report "$work/rep"
+expect_error "sweep unknown technique" "$work/rep" sweep --technique nope --param a=0:1:2 --report "$work/rep"
+expect_error "sweep unknown parameter" "$work/rep" sweep --technique planar-shadow --param nope=0:1:2 --report "$work/rep"
+expect_error "sweep technique without parameters" "$work/rep" sweep --technique unshadowed --param a=0:1:2 \
+  --report "$work/rep"
+for range in "offset_units=0:1:1" "offset_units=0:1" "offset_units=a:1:3" "offset_units=1:1:3" "offset_units"; do
+  expect_error "sweep bad range $range" "$work/rep" sweep --technique planar-shadow --param "$range" --report "$work/rep"
+done
+expect_error "sweep parameter swept twice" "$work/rep" sweep --technique planar-shadow --param offset_units=0:1:2 \
+  --param offset_units=0:2:2 --report "$work/rep"
+expect_error "sweep parameter also set" "$work/rep" sweep --technique planar-shadow --param offset_units=0:1:2 \
+  --set offset_units=3 --report "$work/rep"
+expect_error "sweep missing report parent" "$work/none/rep" sweep --technique planar-shadow \
+  --param offset_units=0:1:2 --report "$work/none/rep"
+expect_error "sweep missing --param" "$work/rep" sweep --technique planar-shadow --report "$work/rep"
+SHADOWLAB_CHARTJS=$work/no-chart.js expect_error "sweep without Chart.js" "$work/rep" sweep --technique planar-shadow \
+  --param offset_units=0:1:2 --width 32 --height 32 --report "$work/rep"
+
 echo "cli: $passed passed, $failed failed"
 [[ $failed -eq 0 ]]

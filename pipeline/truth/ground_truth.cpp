@@ -1,0 +1,278 @@
+// The ground truth per pixel: primary cross-check, light visibility and
+// occluders, crossings, area lights, mirror rays and ambient occlusion, all
+// from the G-buffer's surface point (ground_truth.h, embree_scene.h).
+//
+// Rows are traced in parallel by oneTBB inside an arena of options.threads;
+// each pixel writes only its own outputs and draws its random numbers from
+// its own stream (sampling.h), so the bytes do not depend on the thread
+// count. Ray counts are summed per row, then over rows in order.
+#include "pipeline/truth/ground_truth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "pipeline/errors.h"
+#include "pipeline/truth/embree_scene.h"
+#include "pipeline/truth/sampling.h"
+
+namespace sl::truth {
+
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// A ray from a surface point towards a light: direction (unnormalised for
+// point and spot lights: the light is at t = 1) and the end of the segment.
+struct LightRay {
+  glm::vec3 dir{0.0f};
+  float tfar = 0.0f;
+  float worldPerT = 1.0f;  // world units per unit of t
+  bool valid = false;      // false when the point is at the light itself
+};
+
+LightRay rayToPoint(const glm::vec3& pWorld, const glm::vec3& target) {
+  LightRay ray;
+  ray.dir = target - pWorld;
+  ray.tfar = 1.0f;
+  ray.worldPerT = glm::length(ray.dir);
+  ray.valid = ray.worldPerT > 0.0f;
+  return ray;
+}
+
+LightRay rayToDirection(const glm::vec3& towardsLight) {
+  LightRay ray;
+  ray.dir = glm::normalize(towardsLight);
+  ray.tfar = kInfinity;
+  ray.valid = true;
+  return ray;
+}
+
+// The ray to the light's centre (the hard-shadow ray).
+LightRay centreRay(const Light& light, const glm::vec3& pWorld) {
+  if (light.type == Light::Type::Directional) return rayToDirection(-light.direction);
+  return rayToPoint(pWorld, light.position);
+}
+
+// Sample `square` of an area light: for point and spot lights a disk of the
+// given radius through the light's centre, facing the point; for a
+// directional light a cone of that angular radius around its direction.
+LightRay areaSampleRay(const Light& light, const glm::vec3& pWorld, float radius, glm::vec2 square) {
+  if (light.type == Light::Type::Directional) {
+    const float angle = std::min(radius, glm::half_pi<float>());
+    return rayToDirection(sampleCone(glm::normalize(-light.direction), angle, square));
+  }
+  const glm::vec3 towards = light.position - pWorld;
+  if (glm::length(towards) == 0.0f) return rayToPoint(pWorld, light.position);
+  glm::vec3 t, b;
+  basisAround(glm::normalize(towards), t, b);
+  const glm::vec2 d = concentricDisk(square);
+  return rayToPoint(pWorld, light.position + radius * (d.x * t + d.y * b));
+}
+
+// The camera ray through pixel (x, y)'s centre, in world space: its
+// direction has view-space z = -1, so the near and far planes are at
+// t = near and t = far, as the rasterizer clips (pipeline/scene.h).
+struct CameraRays {
+  glm::mat3 worldFromView;
+  float tanHalfFov, aspect;
+  int width, height;
+
+  CameraRays(const Camera& camera, int w, int h)
+      : worldFromView(glm::inverse(glm::mat3(camera.viewFromWorld()))),
+        tanHalfFov(std::tan(0.5f * glm::radians(camera.fovYDegrees))),
+        aspect(float(w) / float(h)),
+        width(w),
+        height(h) {}
+
+  glm::vec3 dir(int x, int y) const {
+    // Pixel centre to normalised device coordinates; row 0 is the top.
+    const float ndcX = 2.0f * (float(x) + 0.5f) / float(width) - 1.0f;
+    const float ndcY = 1.0f - 2.0f * (float(y) + 0.5f) / float(height);
+    const glm::vec3 dirView(ndcX * tanHalfFov * aspect, ndcY * tanHalfFov, -1.0f);
+    return worldFromView * dirView;
+  }
+};
+
+void checkFrame(const Frame& frame, size_t lightCount) {
+  const size_t pixels = size_t(frame.width) * size_t(frame.height);
+  if (frame.width <= 0 || frame.height <= 0 || frame.position.size() != pixels || frame.normal.size() != pixels ||
+      frame.meshId.size() != pixels || frame.primitiveId.size() != pixels) {
+    throw InputError("ground truth: the frame has no complete G-buffer planes");
+  }
+  if (lightCount > 0xffff) throw InputError("ground truth: too many lights");
+}
+
+void checkOptions(const TruthOptions& options) {
+  if (!(options.lightRadius >= 0.0f) || !std::isfinite(options.lightRadius))
+    throw InputError("ground truth: the light radius must be finite and >= 0");
+  if (options.areaSamples < 1 || options.areaSamples > 65536)
+    throw InputError("ground truth: area samples must be in [1, 65536]");
+  if (options.aoSamples < 0 || options.aoSamples > 65536)
+    throw InputError("ground truth: ambient-occlusion samples must be in [0, 65536]");
+  if (!(options.aoDistance > 0.0f)) throw InputError("ground truth: the ambient-occlusion distance must be > 0");
+  if (options.threads < 0) throw InputError("ground truth: threads must be >= 0");
+}
+
+uint16_t saturate16(size_t n) { return uint16_t(std::min<size_t>(n, 0xffff)); }
+
+}  // namespace
+
+struct GroundTruth::Impl {
+  explicit Impl(const Scene& scene) : embree(scene) {}
+  EmbreeScene embree;
+};
+
+GroundTruth::GroundTruth(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+GroundTruth::~GroundTruth() = default;
+
+TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::span<const Light> lights,
+                                const TruthOptions& options) const {
+  checkFrame(frame, lights.size());
+  checkOptions(options);
+  const EmbreeScene& embree = impl_->embree;
+  const int width = frame.width, height = frame.height, lightCount = int(lights.size());
+  const size_t pixels = size_t(width) * size_t(height), slots = pixels * size_t(lightCount);
+
+  TruthFrame truth;
+  truth.width = width;
+  truth.height = height;
+  truth.lightCount = lightCount;
+  truth.visibility.assign(slots, 1.0f);
+  truth.blockerMesh.assign(slots, -1);
+  truth.blockerPrimitive.assign(slots, -1);
+  truth.blockerDistance.assign(slots, 0.0f);
+  truth.crossingsLightFacing.assign(pixels, 0);
+  truth.crossingsAwayFacing.assign(pixels, 0);
+  truth.primaryMismatch.assign(pixels, 0);
+  if (options.reflections) truth.reflectionHit.assign(pixels, glm::vec4(0.0f, 0.0f, 0.0f, -1.0f));
+  if (options.aoSamples > 0) truth.ambientAccess.assign(pixels, 1.0f);
+  std::vector<uint64_t> raysPerRow(size_t(height), 0);
+
+  const CameraRays cameraRays(camera, width, height);
+  const bool countCrossings = options.crossings && lightCount > 0;
+
+  auto tracePixel = [&](int x, int y, std::vector<RayHit>& hits, uint64_t& rays) {
+    const size_t p = size_t(y) * size_t(width) + size_t(x);
+
+    // Primary cross-check: Embree's first camera hit against the G-buffer's
+    // triangle. Ids the truth scene lacks (a technique's own floor) disagree.
+    const RayHit primary = embree.closest(camera.eye, cameraRays.dir(x, y), camera.nearPlane, camera.farPlane,
+                                          RaySemantics::Camera, RayOrigin{});
+    ++rays;
+    const int32_t meshId = frame.meshId[p], primitiveId = frame.primitiveId[p];
+    const bool covered = meshId >= 0 && frame.position[p].w > 0.0f;
+    if (covered) {
+      truth.primaryMismatch[p] = size_t(meshId) >= embree.meshCount() || primary.mesh != meshId ||
+                                 primary.primitive != primitiveId;
+    } else {
+      truth.primaryMismatch[p] = primary.mesh >= 0;
+      return;  // background: lit, no crossings, no reflection, open sky
+    }
+
+    const glm::vec3 pWorld(frame.position[p]);
+    const RayOrigin origin{meshId, primitiveId};
+    for (int l = 0; l < lightCount; ++l) {
+      const Light& light = lights[size_t(l)];
+      const size_t slot = p * size_t(lightCount) + size_t(l);
+      const LightRay ray = centreRay(light, pWorld);
+      if (!ray.valid) continue;  // the point is the light: lit
+
+      // Hard visibility and the closest occluder. For the first light the
+      // collected hits give the crossings too (and an order-independent
+      // closest occluder: hits are sorted by t, then ids).
+      RayHit blocker;
+      if (l == 0 && countCrossings) {
+        embree.allHits(pWorld, ray.dir, ray.tfar, origin, hits);
+        ++rays;
+        // Light-facing: the CCW front is seen from the light's side, so the
+        // ray travelling towards the light meets the back of it.
+        size_t facing = 0;
+        for (const RayHit& hit : hits) facing += hit.frontFacesRay ? 0 : 1;
+        truth.crossingsLightFacing[p] = saturate16(facing);
+        truth.crossingsAwayFacing[p] = saturate16(hits.size() - facing);
+        if (!hits.empty()) blocker = hits.front();
+      } else {
+        blocker = embree.closest(pWorld, ray.dir, 0.0f, ray.tfar, RaySemantics::Light, origin);
+        ++rays;
+      }
+      if (blocker.mesh >= 0) {
+        truth.visibility[slot] = 0.0f;
+        truth.blockerMesh[slot] = blocker.mesh;
+        truth.blockerPrimitive[slot] = blocker.primitive;
+        truth.blockerDistance[slot] = blocker.t * ray.worldPerT;
+      }
+
+      // Area light: the fraction of stratified samples that reach it.
+      if (options.lightRadius > 0.0f) {
+        PixelRng rng(options.seed, p, uint32_t(l), SamplePurpose::AreaLight);
+        int unoccluded = 0;
+        for (int k = 0; k < options.areaSamples; ++k) {
+          const LightRay sample = areaSampleRay(light, pWorld, options.lightRadius,
+                                                stratifiedSample(k, options.areaSamples, rng));
+          if (!sample.valid || !embree.occluded(pWorld, sample.dir, sample.tfar, origin)) ++unoccluded;
+        }
+        rays += uint64_t(options.areaSamples);
+        truth.visibility[slot] = float(unoccluded) / float(options.areaSamples);
+      }
+    }
+
+    // The normal the G-buffer recorded faces the camera: the side the
+    // reflection and the occlusion hemisphere are on.
+    glm::vec3 normal(frame.normal[p]);
+    const float normalLength = glm::length(normal);
+    if (!(normalLength > 0.0f)) return;
+    normal /= normalLength;
+
+    // Mirror ray: the first surface a camera ray would see after reflection.
+    if (options.reflections) {
+      const glm::vec3 view = glm::normalize(pWorld - camera.eye);
+      const glm::vec3 mirror = view - 2.0f * glm::dot(view, normal) * normal;
+      const RayHit hit = embree.closest(pWorld, mirror, 0.0f, kInfinity, RaySemantics::Camera, origin);
+      ++rays;
+      if (hit.mesh >= 0) truth.reflectionHit[p] = glm::vec4(pWorld + hit.t * mirror, float(hit.mesh));
+    }
+
+    // Ambient occlusion: cosine-weighted rays, unoccluded within aoDistance.
+    if (options.aoSamples > 0) {
+      PixelRng rng(options.seed, p, 0, SamplePurpose::AmbientOcclusion);
+      int open = 0;
+      for (int k = 0; k < options.aoSamples; ++k) {
+        const glm::vec3 dir = sampleCosineHemisphere(normal, stratifiedSample(k, options.aoSamples, rng));
+        if (!embree.occluded(pWorld, dir, options.aoDistance, origin)) ++open;
+      }
+      rays += uint64_t(options.aoSamples);
+      truth.ambientAccess[p] = float(open) / float(options.aoSamples);
+    }
+  };
+
+  // Rows in parallel, inside an arena of the requested size. More threads
+  // than cores are allowed, as the rasterizer allows them (oneTBB caps its
+  // workers at the core count unless told otherwise).
+  std::unique_ptr<tbb::global_control> moreWorkers;
+  if (options.threads > tbb::info::default_concurrency()) {
+    moreWorkers = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                        size_t(options.threads));
+  }
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+      std::vector<RayHit> hits;
+      for (int y = rows.begin(); y < rows.end(); ++y) {
+        uint64_t rays = 0;
+        for (int x = 0; x < width; ++x) tracePixel(x, y, hits, rays);
+        raysPerRow[size_t(y)] = rays;
+      }
+    });
+  });
+  for (const uint64_t rays : raysPerRow) truth.raysCast += rays;
+  return truth;
+}
+
+}  // namespace sl::truth

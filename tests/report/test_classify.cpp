@@ -1,0 +1,201 @@
+// The classification on constructed cases, every expected figure counted by
+// hand from the masks (report_test_util.h: a 16 x 8 floor lit from above).
+#include <gtest/gtest.h>
+
+#include "pipeline/report/classify.h"
+#include "report_test_util.h"
+
+namespace sl::report {
+namespace {
+
+using test::downLight;
+using test::makeFrame;
+using test::makeTruth;
+
+constexpr int kW = 16, kH = 8;
+const auto kLeftHalf = [](int x, int) { return x < 8; };  // the true shadow: columns 0..7
+const auto kEverything = [](int, int) { return true; };
+const auto kNothing = [](int, int) { return false; };
+
+TEST(Classify, PerfectTechniqueHasNoFalsePixel) {
+  const Classification c =
+      classify(makeFrame(kW, kH, kLeftHalf), makeTruth(kW, kH, kLeftHalf), downLight(), ClassifyOptions{});
+  EXPECT_EQ(c.counts.counted, kW * kH);
+  EXPECT_EQ(c.counts.correctLit, 64);
+  EXPECT_EQ(c.counts.correctShadowed, 64);
+  EXPECT_EQ(c.counts.falseTotal(), 0);
+  EXPECT_EQ(c.visibilityMae, 0.0);
+}
+
+TEST(Classify, ShadowEverything) {
+  // Truth lit in columns 8..15 (64 pixels), all facing the light: acne.
+  // The true boundary lies between columns 7 and 8, so columns 7 and 8 are
+  // boundary pixels; within 2 pixels of one: columns 5..10; of the false
+  // pixels (8..15) columns 8, 9, 10 are aliasing: 3 x 8 = 24.
+  const Classification c =
+      classify(makeFrame(kW, kH, kEverything), makeTruth(kW, kH, kLeftHalf), downLight(), ClassifyOptions{});
+  EXPECT_EQ(c.counts.correctShadowed, 64);
+  EXPECT_EQ(c.counts.correctLit, 0);
+  EXPECT_EQ(c.counts.falseShadowAcne, 64);
+  EXPECT_EQ(c.counts.falseShadowOther, 0);
+  EXPECT_EQ(c.counts.falseLight(), 0);
+  EXPECT_EQ(c.counts.falseShadowAliasing, 24);
+  EXPECT_EQ(c.counts.bias(), 40);
+  EXPECT_DOUBLE_EQ(c.counts.falsePercent(), 50.0);
+  EXPECT_DOUBLE_EQ(c.visibilityMae, 0.5);
+  EXPECT_DOUBLE_EQ(c.visibilityRms, std::sqrt(0.5));
+  EXPECT_EQ(c.pixelClass[0], PixelClass::CorrectShadowed);
+  EXPECT_EQ(c.pixelClass[15], PixelClass::FalseShadowAcne);
+}
+
+TEST(Classify, SurfacesFacingAwayFromTheLightAreNotJudged) {
+  Frame frame = makeFrame(kW, kH, kEverything);
+  for (glm::vec4& n : frame.normal) n = glm::vec4(0.0f, -1.0f, 0.0f, 1.0f);  // n . l < 0
+  const Classification c = classify(frame, makeTruth(kW, kH, kLeftHalf), downLight(), ClassifyOptions{});
+  EXPECT_EQ(c.counts.facingAway, kW * kH);
+  EXPECT_EQ(c.counts.counted, 0);
+  EXPECT_EQ(c.counts.falseTotal(), 0);
+  EXPECT_EQ(c.pixelClass[0], PixelClass::FacingAway);
+}
+
+TEST(Classify, ReportedCastersSplitAcneFromOtherFalseShadow) {
+  // Shadow everything; the technique says columns 8..11 were shadowed by the
+  // floor itself (mesh 0) and columns 12..15 by another mesh (7): 32 acne,
+  // 32 other among the 64 false shadows.
+  Frame frame = makeFrame(kW, kH, kEverything);
+  frame.shadowCaster.assign(size_t(kW) * kH, -1);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const size_t p = size_t(y) * kW + size_t(x);
+      frame.shadowCaster[p] = x < 12 ? frame.meshId[p] : 7;
+    }
+  const Classification c = classify(frame, makeTruth(kW, kH, kLeftHalf), downLight(), ClassifyOptions{});
+  EXPECT_EQ(c.counts.falseShadowAcne, 32);
+  EXPECT_EQ(c.counts.falseShadowOther, 32);
+}
+
+TEST(Classify, ShadowNothing) {
+  // Truth shadowed in columns 0..7; the occluder touches the floor (0.01
+  // away) in columns 0..3 and is 1 away in 4..7. Contact distance 0.1:
+  // 32 contact, 32 other. Aliasing: columns 5, 6, 7 = 24.
+  ClassifyOptions options;
+  options.contactDistance = 0.1f;
+  const auto distance = [](int x, int) { return x < 4 ? 0.01f : 1.0f; };
+  const Classification c =
+      classify(makeFrame(kW, kH, kNothing), makeTruth(kW, kH, kLeftHalf, distance), downLight(), options);
+  EXPECT_EQ(c.counts.correctLit, 64);
+  EXPECT_EQ(c.counts.falseShadow(), 0);
+  EXPECT_EQ(c.counts.falseLightContact, 32);
+  EXPECT_EQ(c.counts.falseLightOther, 32);
+  EXPECT_EQ(c.counts.falseLightAliasing, 24);
+  EXPECT_EQ(c.counts.aliasing(), 24);
+}
+
+TEST(Classify, TruthShiftedByKPixels) {
+  // The technique's shadow is columns 0..7, the truth's is shifted left by
+  // k = 3: columns 0..4. False shadow: columns 5..7, 24 pixels, all acne.
+  // Boundary pixels: columns 4 and 5.
+  const int k = 3;
+  const auto shifted = [k](int x, int) { return x < 8 - k; };
+  const Frame frame = makeFrame(kW, kH, kLeftHalf);
+  const truth::TruthFrame truth = makeTruth(kW, kH, shifted);
+  for (const int radius : {0, 1, 2, 5}) {
+    ClassifyOptions options;
+    options.aliasingRadius = radius;
+    const Classification c = classify(frame, truth, downLight(), options);
+    EXPECT_EQ(c.counts.falseShadowAcne, 24);
+    EXPECT_EQ(c.counts.falseLight(), 0);
+    EXPECT_EQ(c.counts.correctShadowed, 5 * kH);
+    EXPECT_EQ(c.counts.correctLit, 8 * kH);
+    // Within `radius` of column 4 or 5, among false columns 5..7: 5..min(7, 5 + radius).
+    const int aliasingColumns = std::min(7, 5 + radius) - 5 + 1;
+    EXPECT_EQ(c.counts.falseShadowAliasing, aliasingColumns * kH) << "radius " << radius;
+  }
+}
+
+TEST(Classify, ShiftedVerticallyAndBothWays) {
+  // Technique: rows 0..3 shadowed; truth: rows 0..4. Row 4 is false light
+  // (16 pixels), at the boundary (rows 4 | 5): all aliasing at radius 0.
+  const Frame frame = makeFrame(kW, kH, [](int, int y) { return y < 4; });
+  const truth::TruthFrame truth = makeTruth(kW, kH, [](int, int y) { return y < 5; });
+  ClassifyOptions options;
+  options.aliasingRadius = 0;
+  const Classification c = classify(frame, truth, downLight(), options);
+  EXPECT_EQ(c.counts.falseLightOther, 16);
+  EXPECT_EQ(c.counts.falseLightAliasing, 16);
+  EXPECT_EQ(c.counts.falseShadow(), 0);
+}
+
+TEST(Classify, BackgroundAndPrimaryMismatchAreNotJudged) {
+  Frame frame = makeFrame(kW, kH, kEverything);
+  truth::TruthFrame truth = makeTruth(kW, kH, kLeftHalf);
+  for (int x = 0; x < kW; ++x) frame.position[size_t(x)].w = 0.0f;  // row 0: background
+  truth.primaryMismatch[size_t(kW) + 15] = 1;                         // (15, 1): excluded
+  truth.primaryMismatch[size_t(kW) + 0] = 1;                          // (0, 1): excluded
+  const Classification c = classify(frame, truth, downLight(), ClassifyOptions{});
+  EXPECT_EQ(c.counts.background, kW);
+  EXPECT_EQ(c.counts.excluded, 2);
+  EXPECT_EQ(c.counts.counted, kW * kH - kW - 2);
+  EXPECT_EQ(c.counts.falseShadowAcne, 8 * (kH - 1) - 1);
+  EXPECT_EQ(c.pixelClass[size_t(kW) + 15], PixelClass::Excluded);
+  EXPECT_EQ(c.pixelClass[0], PixelClass::Background);
+}
+
+TEST(Classify, SoftVisibilityErrors) {
+  // Technique 0.75 everywhere against a lit truth: MAE = RMS = 0.25, and
+  // 0.75 counts as lit, so no false pixel.
+  Frame frame = makeFrame(kW, kH, kNothing);
+  for (float& v : frame.visibility) v = 0.75f;
+  const Classification c = classify(frame, makeTruth(kW, kH, kNothing), downLight(), ClassifyOptions{});
+  EXPECT_DOUBLE_EQ(c.visibilityMae, 0.25);
+  EXPECT_DOUBLE_EQ(c.visibilityRms, 0.25);
+  EXPECT_EQ(c.counts.falseTotal(), 0);
+}
+
+TEST(Classify, StencilCountHistogram) {
+  // Shadowed pixels cross one light-facing and one away-facing triangle.
+  Frame frame = makeFrame(kW, kH, kLeftHalf);
+  const truth::TruthFrame truth = makeTruth(kW, kH, kLeftHalf);
+  for (size_t p = 0; p < frame.stencil.size(); ++p) frame.stencil[p] = truth.crossingsLightFacing[p] ? 1 : 0;
+  frame.stencil[0] = 3;     // +2 against the closed-volume count 1
+  frame.stencil[15] = 255;  // -1 modulo 256 against 0
+  ClassifyOptions options;
+  options.expectedStencil = expectedClosedVolumes;
+  Classification c = classify(frame, truth, downLight(), options);
+  EXPECT_TRUE(c.stencilChecked);
+  EXPECT_EQ(c.stencilCountErrors, 2);
+  EXPECT_EQ(c.stencilErrorHistogram.at(0), kW * kH - 2);
+  EXPECT_EQ(c.stencilErrorHistogram.at(2), 1);
+  EXPECT_EQ(c.stencilErrorHistogram.at(-1), 1);
+  // One volume per triangle expects 2 in the shadow: 63 shadowed pixels read -1.
+  options.expectedStencil = expectedStencilByName("triangles");
+  c = classify(frame, truth, downLight(), options);
+  EXPECT_EQ(c.stencilErrorHistogram.at(-1), 63 + 1);
+  EXPECT_EQ(c.stencilErrorHistogram.at(1), 1);
+  // Signed volumes expect 0 everywhere: the shadow reads +1.
+  options.expectedStencil = expectedStencilByName("signed");
+  c = classify(frame, truth, downLight(), options);
+  EXPECT_EQ(c.stencilErrorHistogram.at(1), 63);
+  EXPECT_FALSE(expectedStencilByName("nope"));
+}
+
+TEST(Classify, Deterministic) {
+  const Frame frame = makeFrame(kW, kH, [](int x, int y) { return (x * 7 + y * 3) % 5 < 2; });
+  const truth::TruthFrame truth = makeTruth(kW, kH, [](int x, int y) { return (x + y) % 4 == 0; });
+  const Classification a = classify(frame, truth, downLight(), ClassifyOptions{});
+  const Classification b = classify(frame, truth, downLight(), ClassifyOptions{});
+  EXPECT_EQ(a.counts, b.counts);
+  EXPECT_EQ(a.pixelClass, b.pixelClass);
+  EXPECT_EQ(a.nearBoundary, b.nearBoundary);
+}
+
+TEST(Classify, RefusesMismatchedInputs) {
+  const Frame frame = makeFrame(kW, kH, kNothing);
+  EXPECT_THROW(classify(frame, makeTruth(kW + 1, kH, kNothing), downLight(), {}), std::invalid_argument);
+  ClassifyOptions options;
+  options.light = 1;
+  EXPECT_THROW(classify(frame, makeTruth(kW, kH, kNothing), downLight(), options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sl::report

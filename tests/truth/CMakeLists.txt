@@ -1,0 +1,3 @@
+add_executable(test_truth test_truth.cpp)
+target_link_libraries(test_truth PRIVATE shadowlab_truth shadowlab_techniques GTest::gtest_main)
+gtest_discover_tests(test_truth DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,74 @@
+// What `shadowlab diff` and `shadowlab sweep` share: their flags, the checks
+// run before anything is rendered, and one diff (render the technique,
+// compute or reuse the truth, classify, describe).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "pipeline/render_context.h"
+#include "pipeline/report/html_report.h"
+#include "pipeline/truth/ground_truth.h"
+#include "tools/cli_common.h"
+
+namespace sl::cli {
+
+struct JudgeFlags {
+  ViewFlags view;
+  std::string technique;
+  std::vector<std::string> sets;
+  std::string report;           // the report folder
+  int judgeLight = 0;           // index of the light the classification is for
+  int aliasingRadius = 2;       // pixels
+  float contactFraction = 0.02f;  // of the scene's bounds diagonal
+  std::string stencilCounting = "none";  // none, closed, triangles, signed
+};
+
+// --technique, --set, --report, --judge-light, --aliasing-radius,
+// --contact-fraction, --stencil-count, and the view flags.
+void addJudgeFlags(CLI::App& command, JudgeFlags& flags);
+
+// Checks the report folder: it may exist (as a folder), else its parent must.
+// Nothing is created. Throws UsageError.
+void checkReportFolder(const std::filesystem::path& folder);
+// Creates the folder if missing (its parent exists: checked before).
+void makeReportFolder(const std::filesystem::path& folder);
+
+// One scene and view, judged for any number of parameter sets. The truth is
+// computed once and kept while the frames' visible surfaces stay the same.
+class DiffSession {
+ public:
+  // Loads the scene and checks every flag; throws UsageError or InputError.
+  explicit DiffSession(const JudgeFlags& flags);
+  ~DiffSession();
+
+  const Technique& technique() const { return *technique_; }
+  // Renders with these --set assignments and judges the frame.
+  report::DiffView run(const std::vector<std::string>& sets);
+  const Scene& scene() const { return scene_; }
+  bool truthReused() const { return truthReused_; }
+
+ private:
+  JudgeFlags flags_;
+  const Technique* technique_ = nullptr;
+  Scene scene_;
+  FrameRequest request_;
+  RenderContext context_;
+  report::ClassifyOptions classifyOptions_;
+  std::unique_ptr<truth::GroundTruth> groundTruth_;
+  // The last truth, and the surfaces it was computed for.
+  std::optional<truth::TruthFrame> truth_;
+  std::vector<glm::vec4> truthPositions_;
+  std::vector<int32_t> truthPrimitives_;
+  bool truthReused_ = false;
+};
+
+// Writes DIR/technique.png, truth.png, errors.png, metrics.json and index.html.
+void writeDiffReport(const std::filesystem::path& folder, const report::DiffView& view);
+
+}  // namespace sl::cli
