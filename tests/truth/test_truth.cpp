@@ -326,3 +326,70 @@ TEST(TruthInput, RejectsFramesWithoutPlanesAndBadOptions) {
 
 }  // namespace
 }  // namespace sl
+
+namespace sl {
+namespace {
+
+// A mirror ray from a floor point under a floating box hits the box's bottom
+// face where the reflected view ray, computed in double, meets y = 2.5.
+TEST(TruthReflections, MirrorRayHitsWhereTheReflectedViewRayMeetsTheOccluder) {
+  Scene scene;
+  scene.materials.resize(1);
+  scene.meshes.push_back(test::horizontalQuad("floor", 0.0f, -6.0f, 6.0f, -6.0f, 6.0f));
+  scene.meshes.push_back(test::closedBox("box", {0, 3, 0}, glm::vec3(0.5f)));
+  for (MeshInstance& mesh : scene.meshes) mesh.materialIndex = 0;
+  scene.updateBounds();
+  const truth::GroundTruth groundTruth(scene);
+  const Camera camera = topDownCamera();
+  const glm::vec3 p(0.05f, 0.0f, 0.07f), q(5.0f, 0.0f, 5.5f);  // under the box; far from it
+  const std::vector<test::SurfacePoint> points = {{p, {0, 1, 0}, 0, test::quadTriangle(p.x, p.z, -6, 6, -6, 6)},
+                                                  {q, {0, 1, 0}, 0, test::quadTriangle(q.x, q.z, -6, 6, -6, 6)}};
+  truth::TruthOptions options;
+  options.reflections = true;
+  options.crossings = false;
+  const std::vector<Light> lights = {test::directionalLight({0, -1, 0})};
+  const truth::TruthFrame truth = groundTruth.compute(test::frameOfPoints(points, 1), camera, lights, options);
+  ASSERT_EQ(truth.reflectionHit.size(), 2u);
+  // Expected: reflect the view direction about +Y and walk to y = 2.5.
+  const glm::dvec3 view = glm::normalize(glm::dvec3(p) - glm::dvec3(camera.eye));
+  const glm::dvec3 mirror(view.x, -view.y, view.z);
+  const glm::dvec3 expected = glm::dvec3(p) + mirror * ((2.5 - double(p.y)) / mirror.y);
+  EXPECT_EQ(truth.reflectionHit[0].w, 1.0f) << "the box";
+  EXPECT_NEAR(truth.reflectionHit[0].x, expected.x, 1e-4);
+  EXPECT_NEAR(truth.reflectionHit[0].y, 2.5, 1e-4);
+  EXPECT_NEAR(truth.reflectionHit[0].z, expected.z, 1e-4);
+  EXPECT_EQ(truth.reflectionHit[1].w, -1.0f) << "the far point's mirror ray sees the sky";
+}
+
+// Ambient access: 1 on an open floor far from anything, 0 inside a closed
+// box, and strictly between under a low roof.
+TEST(TruthAmbient, AccessIsOneInTheOpenZeroInsideABoxBetweenUnderARoof) {
+  Scene scene;
+  scene.materials.resize(1);
+  scene.meshes.push_back(test::horizontalQuad("floor", 0.0f, -20.0f, 20.0f, -20.0f, 20.0f));
+  scene.meshes.push_back(test::closedBox("box", {10, 1, 10}, glm::vec3(1.0f)));
+  scene.meshes.push_back(test::horizontalQuad("roof", 0.5f, -13.0f, -7.0f, -13.0f, -7.0f, false));
+  for (MeshInstance& mesh : scene.meshes) mesh.materialIndex = 0;
+  scene.updateBounds();
+  const truth::GroundTruth groundTruth(scene);
+  const glm::vec3 open(-1.0f, 0.0f, 1.5f), inside(10.0f, 0.5f, 10.0f), underRoof(-12.5f, 0.0f, -10.0f);
+  const std::vector<test::SurfacePoint> points = {
+      {open, {0, 1, 0}, 0, test::quadTriangle(open.x, open.z, -20, 20, -20, 20)},
+      // A point inside the box with a made-up surface id of the floor.
+      {inside, {0, 1, 0}, 0, test::quadTriangle(inside.x, inside.z, -20, 20, -20, 20)},
+      {underRoof, {0, 1, 0}, 0, test::quadTriangle(underRoof.x, underRoof.z, -20, 20, -20, 20)}};
+  truth::TruthOptions options;
+  options.aoSamples = 64;
+  options.aoDistance = 3.0f;
+  options.crossings = false;
+  const truth::TruthFrame truth =
+      groundTruth.compute(test::frameOfPoints(points, 1), topDownCamera(), std::vector<Light>{}, options);
+  ASSERT_EQ(truth.ambientAccess.size(), 3u);
+  EXPECT_EQ(truth.ambientAccess[0], 1.0f);
+  EXPECT_EQ(truth.ambientAccess[1], 0.0f);
+  EXPECT_GT(truth.ambientAccess[2], 0.0f);
+  EXPECT_LT(truth.ambientAccess[2], 0.5f) << "a roof half a unit up, 0.5 from its edge, hides most of the sky";
+}
+
+}  // namespace
+}  // namespace sl
