@@ -49,6 +49,19 @@ const std::map<std::string, ExpectedRefusal> kExpectedRefusals = {
     {"base/data/root/unused_objects.gltf", kBufferWithoutUri},
 };
 
+// Invalid assets (numErrors > 0) that shadowlab knowingly loads, each with
+// the reason the validator's error cannot make a render wrong or unsafe.
+// Every other invalid asset must be refused; adding one here is a visible,
+// reasoned one-line change.
+const std::map<std::string, const char*> kKnowinglyAccepted = {
+    {"base/data/node/node_skin_without_skinned_mesh.gltf",
+     "a node names a skin but its mesh has no joints: skins are ignored (bind pose), the mesh draws as is"},
+    {"base/data/node/node_weights_invalid.gltf",
+     "node morph weights of the wrong length: morph targets are ignored (zero weights)"},
+    {"base/data/skin/no_joints_in_scene.gltf",
+     "a skin's joints are outside the scene: skins are ignored (bind pose)"},
+};
+
 // The JSON of a .gltf, or the JSON chunk of a .glb (glTF 2.0 §4).
 std::optional<json> assetJson(const fs::path& file) {
   const std::vector<uint8_t> bytes = test::readBytes(file);
@@ -147,6 +160,9 @@ TEST(ValidatorCorpus, NoCrashAndValidAssetsLoad) {
     if (o.numErrors > 0) {
       (o.loaded ? invalidLoaded : invalidRefused)++;
       if (o.loaded) invalidButLoaded.push_back(&o);
+      EXPECT_EQ(o.loaded, kKnowinglyAccepted.count(o.asset) == 1)
+          << o.asset << (o.loaded ? " is invalid and loaded but is not in kKnowinglyAccepted"
+                                  : " is in kKnowinglyAccepted but was refused: " + o.message);
       continue;
     }
     auto expected = kExpectedRefusals.find(o.asset);
@@ -175,9 +191,11 @@ TEST(ValidatorCorpus, NoCrashAndValidAssetsLoad) {
   for (const Outcome& o : outcomes)
     if (o.numErrors == 0 && o.loaded)
       std::cout << "    " << o.asset << ": " << o.triangles << " / " << o.reportTriangles << "\n";
-  std::cout << "  invalid assets that loaded (errors the loader does not check):\n";
+  std::cout << "  invalid assets knowingly loaded (kKnowinglyAccepted):\n";
   for (const Outcome* o : invalidButLoaded)
-    std::cout << "    " << o->asset << " (" << o->numErrors << " errors, " << o->triangles << " triangles)\n";
+    std::cout << "    " << o->asset << " (" << o->numErrors << " errors, " << o->triangles
+              << " triangles): "
+              << (kKnowinglyAccepted.count(o->asset) ? kKnowinglyAccepted.at(o->asset) : "NOT LISTED") << "\n";
 }
 
 }  // namespace
