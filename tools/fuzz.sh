@@ -7,8 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shared=${SHADOWLAB_SHARED:-../shared}
-tools/setup.sh >/dev/null
-command -v clang++ >/dev/null || { echo "fuzz: clang++ is missing (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
+SHADOWLAB_FUZZ=1 tools/setup.sh packages
+command -v clang++ >/dev/null || { echo "fuzz: clang++ is missing" >&2; exit 2; }
 jobs=$(nproc 2>/dev/null || echo 2)
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADOWLAB_TESTS=OFF \
   -DSHADOWLAB_FUZZ=ON -DSHADOWLAB_SANITIZE="address;undefined;fuzzer-no-link" >/dev/null

@@ -4,7 +4,7 @@
 #   usage: tools/sanitize.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/setup.sh >/dev/null
+tools/setup.sh packages
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADOWLAB_SANITIZE="address;undefined"
 cmake --build build-sanitize -j"$jobs"
