@@ -1,5 +1,8 @@
 #include "tools/diff_common.h"
 
+#include <cmath>
+
+#include <fmt/format.h>
 #include <system_error>
 
 #include "pipeline/blended_pass.h"
@@ -26,6 +29,12 @@ void addJudgeFlags(CLI::App& command, JudgeFlags& flags) {
   command.add_option("--contact-fraction", flags.contactFraction,
                      "false light whose true occluder is closer than this fraction of the scene's diagonal is "
                      "leaking / peter-panning at contact")
+      ->capture_default_str();
+  command.add_option("--light-radius", flags.lightRadius,
+                     "the truth's area lights: sphere radius (world units) of point lights, cone angle (radians) of "
+                     "directional ones; 0 = hard shadows")
+      ->capture_default_str();
+  command.add_option("--area-samples", flags.areaSamples, "stratified truth samples per pixel and area light")
       ->capture_default_str();
   command.add_option("--stencil-count", flags.stencilCounting,
                      "check the stencil against the count a correct technique holds: none, closed (silhouette "
@@ -67,6 +76,9 @@ DiffSession::DiffSession(const JudgeFlags& flags)
   if (flags.stencilCounting != "none" && !report::expectedStencilByName(flags.stencilCounting))
     throw UsageError("--stencil-count '" + flags.stencilCounting + "' is not none, closed, triangles or signed");
   if (flags.view.threads < 0) throw UsageError("--threads must be >= 0");
+  if (!(flags.lightRadius >= 0.0f) || !std::isfinite(flags.lightRadius)) throw UsageError("--light-radius must be >= 0");
+  if (flags.areaSamples < 1 || flags.areaSamples > 4096) throw UsageError("--area-samples must be in [1, 4096]");
+  lightRadius_ = flags.lightRadius;
 
   // Step 2: the scene and the view.
   scene_ = loadScene(flags.view);
@@ -95,11 +107,15 @@ report::DiffView DiffSession::run(const std::vector<std::string>& sets) {
   technique_->render(context_, request_, parameters, frame);
 
   // Step 2: the truth, for the very surfaces the frame holds; kept while they stay.
-  truthReused_ = truth_ && frame.position == truthPositions_ && frame.primitiveId == truthPrimitives_;
+  truthReused_ = truth_ && frame.position == truthPositions_ && frame.primitiveId == truthPrimitives_ &&
+                 truthLightRadius_ == lightRadius_;
   if (!truthReused_) {
     truth::TruthOptions options;
     options.threads = flags_.view.threads;
     options.crossings = true;
+    options.lightRadius = lightRadius_;
+    options.areaSamples = flags_.areaSamples;
+    truthLightRadius_ = lightRadius_;
     truth_ = groundTruth_->compute(frame, request_.camera, lights, options);
     truthPositions_ = frame.position;
     truthPrimitives_ = frame.primitiveId;
@@ -118,6 +134,7 @@ report::DiffView DiffSession::run(const std::vector<std::string>& sets) {
   m.lightCount = int(lights.size());
   m.technique = std::string(technique_->name());
   for (const TechniqueParameter& p : technique_->parameters()) m.parameters.emplace_back(p.name, parameters.text(p.name));
+  m.parameters.emplace_back(std::string("truth ") + kTruthLightRadiusKey, fmt::format("{}", lightRadius_));
   m.aliasingRadius = flags_.aliasingRadius;
   m.contactDistance = classifyOptions_.contactDistance;
   m.stencilCounting = flags_.stencilCounting == "none" ? "" : flags_.stencilCounting;

@@ -27,7 +27,15 @@ struct JudgeFlags {
   int aliasingRadius = 2;       // pixels
   float contactFraction = 0.02f;  // of the scene's bounds diagonal
   std::string stencilCounting = "none";  // none, closed, triangles, signed
+  // The truth's area lights (TruthOptions::lightRadius): 0 judges against
+  // hard shadows; larger values judge a technique against soft ones.
+  float lightRadius = 0.0f;
+  int areaSamples = 16;
 };
+
+// The one sweep key that is not a technique parameter: the truth's area-light
+// radius, which every technique can be judged against.
+inline constexpr const char* kTruthLightRadiusKey = "light_radius";
 
 // --technique, --set, --report, --judge-light, --aliasing-radius,
 // --contact-fraction, --stencil-count, and the view flags.
@@ -51,6 +59,9 @@ class DiffSession {
   // Renders with these --set assignments and judges the frame.
   report::DiffView run(const std::vector<std::string>& sets);
   const Scene& scene() const { return scene_; }
+  // The truth's area-light radius for the next run() (a new radius means a
+  // new truth).
+  void setLightRadius(float radius) { lightRadius_ = radius; }
   bool truthReused() const { return truthReused_; }
 
  private:
@@ -65,6 +76,7 @@ class DiffSession {
   std::optional<truth::TruthFrame> truth_;
   std::vector<glm::vec4> truthPositions_;
   std::vector<int32_t> truthPrimitives_;
+  float lightRadius_ = 0.0f, truthLightRadius_ = 0.0f;
   bool truthReused_ = false;
 };
 

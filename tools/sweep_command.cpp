@@ -32,11 +32,13 @@ std::vector<report::ParameterRange> parseRanges(const SweepFlags& flags) {
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
-    bool declared = false;
+    bool declared = range.key == kTruthLightRadiusKey;
     for (const TechniqueParameter& p : technique->parameters()) declared |= p.name == range.key;
     if (!declared)
       throw UsageError("--param: technique '" + flags.judge.technique + "' has no parameter '" + range.key +
-                       "' (see 'shadowlab techniques')");
+                       "' (see 'shadowlab techniques'; '" + kTruthLightRadiusKey + "' sweeps the truth's area lights)");
+    if (range.key == kTruthLightRadiusKey && !(range.from >= 0.0 && range.to >= 0.0))
+      throw UsageError("--param: light_radius must be >= 0");
     if (!seen.insert(range.key).second) throw UsageError("--param: '" + range.key + "' is swept twice");
     for (const std::string& set : flags.judge.sets)
       if (set.rfind(range.key + "=", 0) == 0) throw UsageError("--param: '" + range.key + "' is also given by --set");
@@ -69,7 +71,14 @@ int runSweep(const SweepFlags& flags) {
   std::optional<report::DiffView> best;
   for (size_t i = 0; i < grid.size(); ++i) {
     std::vector<std::string> sets = flags.judge.sets;
-    for (const auto& [key, value] : grid[i]) sets.push_back(key + "=" + report::parameterText(value));
+    session.setLightRadius(flags.judge.lightRadius);
+    for (const auto& [key, value] : grid[i]) {
+      if (key == kTruthLightRadiusKey) {
+        session.setLightRadius(float(value));
+      } else {
+        sets.push_back(key + "=" + report::parameterText(value));
+      }
+    }
     report::DiffView view = session.run(sets);
     if (!flags.quiet) {
       std::cerr << fmt::format("shadowlab: sweep {}/{} {}: {} false pixels ({:.3f} %){}\n", i + 1, grid.size(),

@@ -210,5 +210,17 @@ expect_error "sweep missing --param" "$work/rep" sweep --technique planar-shadow
 SHADOWLAB_CHARTJS=$work/no-chart.js expect_error "sweep without Chart.js" "$work/rep" sweep --technique planar-shadow \
   --param offset_units=0:1:2 --width 32 --height 32 --report "$work/rep"
 
+# The truth's area lights: every technique can be judged against soft shadows.
+expect_ok "sweep the truth's light radius" sweep --technique unshadowed --param light_radius=0:0.4:2 --width 64 --height 36 \
+  --quiet --report "$work/sweep-radius"
+grep -q "light_radius" "$work/sweep-radius/sweep.csv" && pass || fail "the sweep CSV names light_radius"
+expect_ok "diff against a soft truth" diff --technique planar-shadow --light-radius 0.3 --area-samples 4 --width 64 \
+  --height 36 --report "$work/diff-soft"
+grep -q '"truth light_radius": "0.3"' "$work/diff-soft/metrics.json" && pass || fail "metrics name the truth's light radius"
+expect_error "negative light radius" "$work/diff-bad" diff --technique unshadowed --light-radius -1 --report "$work/diff-bad"
+expect_error "zero area samples" "$work/diff-bad" diff --technique unshadowed --area-samples 0 --report "$work/diff-bad"
+expect_error "negative swept radius" "$work/sweep-bad" sweep --technique unshadowed --param light_radius=-1:1:2 \
+  --report "$work/sweep-bad"
+
 echo "cli: $passed passed, $failed failed"
 [[ $failed -eq 0 ]]
