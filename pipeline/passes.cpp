@@ -148,6 +148,7 @@ void frameFromGBuffer(raster::Rasterizer& rasterizer, const raster::Framebuffer&
   frame.depth.assign(gbuffer.depth().begin(), gbuffer.depth().end());
   frame.stencil.assign(pixels, 0);
   frame.visibility.assign(pixels * size_t(lightCount), 1.0f);
+  frame.shadowCaster.clear();  // a technique that knows its casters fills it
   frame.position.resize(pixels);
   frame.normal.resize(pixels);
   frame.meshId.resize(pixels);
