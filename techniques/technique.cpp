@@ -5,6 +5,7 @@
 
 #include "pipeline/errors.h"
 #include "techniques/planar_shadow.h"
+#include "techniques/shadow_map.h"
 #include "techniques/unshadowed.h"
 
 namespace sl {
@@ -57,6 +58,7 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     std::vector<std::unique_ptr<Technique>> all;
     all.push_back(std::make_unique<UnshadowedTechnique>());
     all.push_back(std::make_unique<PlanarShadowTechnique>());
+    all.push_back(std::make_unique<ShadowMapTechnique>());
     return all;
   }();
   return registry;

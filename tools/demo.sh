@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh
 mkdir -p out
-for technique in unshadowed planar-shadow; do
+for technique in unshadowed planar-shadow shadow-map; do
   build/tools/shadowlab render --technique "$technique" --width 1280 --height 720 \
     --out "out/default-$technique.png" \
     --aov "depth=out/default-$technique-depth.exr,stencil=out/default-$technique-stencil.png,shadow=out/default-$technique-shadow.exr"

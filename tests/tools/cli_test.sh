@@ -222,5 +222,9 @@ expect_error "zero area samples" "$work/diff-bad" diff --technique unshadowed --
 expect_error "negative swept radius" "$work/sweep-bad" sweep --technique unshadowed --param light_radius=-1:1:2 \
   --report "$work/sweep-bad"
 
+# shadow-map (issue 5, first technique of the family).
+expect_ok "render shadow-map" render --technique shadow-map --set size=512 --width 64 --height 36 --out "$work/sm.png"
+expect_error "shadow-map size 0" "$work/sm0.png" render --technique shadow-map --set size=0 --out "$work/sm0.png"
+
 echo "cli: $passed passed, $failed failed"
 [[ $failed -eq 0 ]]
