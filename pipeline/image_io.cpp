@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <system_error>
 
 namespace sl {
@@ -127,6 +128,42 @@ uint8_t linearToSrgb8(float linear) { return uint8_t(std::lround(encodeSrgb(line
 float srgbToLinear(float encoded) {
   const double c = std::isnan(encoded) ? 0.0 : std::clamp(double(encoded), 0.0, 1.0);
   return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+}
+
+void writeTextFile(const fs::path& path, const std::string& text) {
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) throw OutputError("output folder does not exist: " + folder.string());
+  const fs::path temporary = temporarySibling(path);
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(text.data(), std::streamsize(text.size()));
+    out.close();
+    if (!out) {
+      fs::remove(temporary, ec);
+      throw OutputError("cannot write " + path.string());
+    }
+  }
+  fs::rename(temporary, path, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    throw OutputError("cannot write " + path.string() + ": " + ec.message());
+  }
+}
+
+std::vector<std::string> lightChannelNames(int lightCount) {
+  std::vector<std::string> names;
+  for (int l = 0; l < lightCount; ++l) names.push_back(lightCount == 1 ? "Y" : fmt::format("light{}", l));
+  return names;
+}
+
+ImageRgba8 srgbImage(const std::vector<glm::vec4>& linear, int width, int height) {
+  ImageRgba8 image{width, height, std::vector<uint8_t>(linear.size() * 4)};
+  for (size_t p = 0; p < linear.size(); ++p) {
+    for (int c = 0; c < 3; ++c) image.rgba[4 * p + size_t(c)] = linearToSrgb8(linear[p][c]);
+    image.rgba[4 * p + 3] = uint8_t(std::lround(std::clamp(linear[p].a, 0.0f, 1.0f) * 255.0f));
+  }
+  return image;
 }
 
 float srgb8ToLinear(uint8_t encoded) { return srgbToLinear(float(encoded) / 255.0f); }

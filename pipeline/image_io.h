@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec4.hpp>
+
 namespace sl {
 
 /// 8-bit RGBA, row 0 at the top, 4 bytes per pixel, no padding.
@@ -41,7 +43,17 @@ ImageFloat readImageFloat(const std::filesystem::path& path);
 // ---- sRGB transfer function (IEC 61966-2-1) ------------------------------------
 
 /// Linear [0, 1] to 8-bit sRGB: clamps (NaN to 0), encodes, rounds to nearest.
+/// Writes text (JSON, CSV, HTML) the same way: a temporary file in the same
+/// folder, renamed into place. Throws OutputError.
+void writeTextFile(const std::filesystem::path& path, const std::string& text);
+
+/// EXR channel names for one value per light: "Y" for a single light, else
+/// "light0", "light1", ...
+std::vector<std::string> lightChannelNames(int lightCount);
+
 uint8_t linearToSrgb8(float linear);
+/// A linear RGBA plane (row 0 at the top) as 8-bit sRGB with straight alpha.
+ImageRgba8 srgbImage(const std::vector<glm::vec4>& linear, int width, int height);
 /// Linear [0, 1] to sRGB [0, 1], clamped.
 float linearToSrgb(float linear);
 /// 8-bit sRGB to linear [0, 1].

@@ -2,7 +2,7 @@
 //
 // Scene files come from outside the program, so each size that decides an
 // allocation or a loop is capped here. The caps are far above the largest
-// asset in /work/shared/scenes (4.3 MiB, about 1 M triangles) and far below
+// asset in ../shared/scenes (4.3 MiB, about 1 M triangles) and far below
 // what would exhaust memory on a workstation.
 #pragma once
 

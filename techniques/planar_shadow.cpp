@@ -49,12 +49,10 @@ glm::mat4 planarProjection(const glm::vec4& plane, const glm::vec4& light) {
 
 namespace {
 
-// The receiver chosen for this frame, and a floor mesh when it is our own.
+// The receiver chosen for this frame: a mesh of the scene and its plane.
 struct Receiver {
   int32_t meshId = -1;
   glm::vec4 plane{0, 1, 0, 0};
-  std::optional<MeshInstance> floor;
-  Material floorMaterial;
 };
 
 // A large floor quad under the scene, facing up.
@@ -83,8 +81,8 @@ Material floorMaterial() {
 
 bool findFloor(const Scene& scene, Receiver& receiver);
 
-// The named receiver, else the scene's floor, else a floor of our own (when
-// prepareScene was not called: the floor is then not in the scene).
+// The named receiver, else the scene's floor (prepareScene adds one to a
+// scene that has none).
 Receiver chooseReceiver(const Scene& scene, const ParameterSet& parameters) {
   Receiver receiver;
   const std::string named = parameters.text("plane");
@@ -97,11 +95,9 @@ Receiver chooseReceiver(const Scene& scene, const ParameterSet& parameters) {
     receiver.plane = *plane;
     return receiver;
   }
-  if (findFloor(scene, receiver)) return receiver;
-  receiver.floor = makeFloor(scene);
-  receiver.meshId = int32_t(scene.meshes.size());
-  receiver.plane = glm::vec4(0, 1, 0, -scene.boundsMin.y);
-  receiver.floorMaterial = floorMaterial();
+  if (!findFloor(scene, receiver)) {
+    throw InputError("planar-shadow: the scene has no floor to receive shadows (name one with --set plane=NODE)");
+  }
   return receiver;
 }
 
@@ -148,9 +144,8 @@ void PlanarShadowTechnique::render(RenderContext& context, const FrameRequest& r
                                    const ParameterSet& parameters, Frame& frame) const {
   raster::Rasterizer& rasterizer = context.rasterizer;
   const Scene& scene = *request.scene;
-  Receiver receiver = chooseReceiver(scene, parameters);
-  std::vector<DrawItem> items = makeDrawList(scene);
-  if (receiver.floor) items.push_back(makeDrawItem(*receiver.floor, receiver.floorMaterial, receiver.meshId));
+  const Receiver receiver = chooseReceiver(scene, parameters);
+  const std::vector<DrawItem> items = makeDrawList(scene);
   const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
 
   // Pass 1: G-buffer, with the receiver marking the stencil where it is visible.

@@ -19,7 +19,7 @@
 //   3. Visibility 0 where the stencil is 2, then deferred shading, then the
 //      blended materials drawn over it (pipeline/blended_pass.h).
 // Parameters: plane (node name; default: the lowest large horizontal planar
-// mesh, else a floor under the scene's bounds, drawn), offset_factor and
+// mesh; prepareScene adds a floor under a scene that has none), offset_factor and
 // offset_units (GL polygon offset of pass 2).
 // Expected artifacts: shadows only on the receiver plane (every other
 // receiver is a false light); none on the plane itself when the light is

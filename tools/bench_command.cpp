@@ -36,12 +36,12 @@ int runBench(const BenchFlags& flags) {
   const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
 
   // The depth pass is drawn as a shadow map is: depth only, LESS, writes on.
-  raster::Framebuffer depthTarget({request.width, request.height, 0, true, false});
   raster::RenderState depthState;
   depthState.depth.testEnabled = true;
   const UnshadowedTechnique lambert;
   auto runOnce = [&] {
     if (flags.pass == "depth") {
+      raster::Framebuffer& depthTarget = context.framebuffers.get("depth", {request.width, request.height, 0, true, false});
       rasterizer.clear(depthTarget, {});
       drawDepthOnly(rasterizer, depthTarget, items, clipFromWorld, depthState);
     } else {

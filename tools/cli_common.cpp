@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "pipeline/default_scene.h"
+#include "pipeline/errors.h"
 #include "pipeline/gltf_loader.h"
 #include "pipeline/scene_defaults.h"
 #include "raster/conventions.h"
@@ -153,6 +154,29 @@ void checkOutputPath(const std::filesystem::path& out, const std::vector<std::st
     if (std::filesystem::weakly_canonical(out, ec) == std::filesystem::weakly_canonical(input, ec)) {
       throw UsageError(what + " '" + out.string() + "' is also an input or another output");
     }
+  }
+}
+
+void checkOutputFolder(const std::filesystem::path& folder, const std::string& flag) {
+  std::error_code ec;
+  if (folder.empty()) throw UsageError(flag + ": empty folder name");
+  if (std::filesystem::exists(folder, ec)) {
+    if (!std::filesystem::is_directory(folder, ec)) {
+      throw UsageError(flag + " '" + folder.string() + "' exists and is not a folder");
+    }
+    return;
+  }
+  const std::filesystem::path parent = folder.has_parent_path() ? folder.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(parent, ec)) {
+    throw UsageError(flag + " '" + folder.string() + "': folder '" + parent.string() + "' does not exist");
+  }
+}
+
+void makeOutputFolder(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directory(folder, ec);
+  if (ec && !std::filesystem::is_directory(folder)) {
+    throw OutputError("cannot create " + folder.string() + ": " + ec.message());
   }
 }
 

@@ -50,6 +50,13 @@ Light parseLight(const std::string& text);
 void checkOutputPath(const std::filesystem::path& out, const std::vector<std::string>& extensions,
                      const std::vector<std::filesystem::path>& inputs, const std::string& what);
 
+// An output folder (truth's --out, diff's and sweep's --report): it may
+// exist, as a folder, else its parent must. Nothing is created. Throws
+// UsageError naming `flag`.
+void checkOutputFolder(const std::filesystem::path& folder, const std::string& flag);
+// Creates the checked folder if it is missing. Throws OutputError.
+void makeOutputFolder(const std::filesystem::path& folder);
+
 void printNote(const std::string& line);
 
 }  // namespace sl::cli

@@ -42,24 +42,6 @@ void addJudgeFlags(CLI::App& command, JudgeFlags& flags) {
       ->capture_default_str();
 }
 
-void checkReportFolder(const fs::path& folder) {
-  std::error_code ec;
-  if (folder.empty()) throw UsageError("--report: empty folder name");
-  if (fs::exists(folder, ec)) {
-    if (!fs::is_directory(folder, ec)) throw UsageError("--report '" + folder.string() + "' exists and is not a folder");
-    return;
-  }
-  const fs::path parent = folder.has_parent_path() ? folder.parent_path() : fs::path(".");
-  if (!fs::is_directory(parent, ec))
-    throw UsageError("--report '" + folder.string() + "': folder '" + parent.string() + "' does not exist");
-}
-
-void makeReportFolder(const fs::path& folder) {
-  std::error_code ec;
-  fs::create_directory(folder, ec);
-  if (ec && !fs::is_directory(folder)) throw OutputError("cannot create " + folder.string() + ": " + ec.message());
-}
-
 // ---- Session ---------------------------------------------------------------------
 
 DiffSession::DiffSession(const JudgeFlags& flags)
@@ -68,7 +50,7 @@ DiffSession::DiffSession(const JudgeFlags& flags)
   technique_ = findTechnique(flags.technique);
   if (!technique_) throw UsageError("unknown technique '" + flags.technique + "' (see 'shadowlab techniques')");
   technique_->parse(flags.sets);  // unknown keys fail here
-  checkReportFolder(flags.report);
+  checkOutputFolder(flags.report, "--report");
   if (flags.aliasingRadius < 0 || flags.aliasingRadius > 1000)
     throw UsageError("--aliasing-radius must be in [0, 1000] pixels");
   if (!(flags.contactFraction >= 0.0f && flags.contactFraction <= 1.0f))
@@ -143,7 +125,7 @@ report::DiffView DiffSession::run(const std::vector<std::string>& sets) {
 
   // Step 4: the pictures. The truth image is the technique's own G-buffer
   // shaded with the truth's visibility, so the two differ in shadows alone.
-  view.technique = report::srgbImage(frame.color, frame.width, frame.height);
+  view.technique = srgbImage(frame.color, frame.width, frame.height);
   Frame truthFrame = frame;
   truthFrame.visibility = truth_->visibility;
   raster::Framebuffer& gbuffer = context_.framebuffers.get("gbuffer", gbufferDesc(frame.width, frame.height));
@@ -165,20 +147,20 @@ report::DiffView DiffSession::run(const std::vector<std::string>& sets) {
       truthFrame.color[p] = glm::vec4(glm::vec3(0.8f * irradiance), 1.0f);
     }
   }
-  view.truth = report::srgbImage(truthFrame.color, frame.width, frame.height);
+  view.truth = srgbImage(truthFrame.color, frame.width, frame.height);
   return view;
 }
 
 // ---- Writing ---------------------------------------------------------------------
 
 void writeDiffReport(const fs::path& folder, const report::DiffView& view) {
-  makeReportFolder(folder);
+  makeOutputFolder(folder);
   writePng(folder / "technique.png", view.technique);
   writePng(folder / "truth.png", view.truth);
   writePng(folder / "errors.png", report::errorMap(view.classification, view.technique));
-  report::writeTextAtomically(folder / "metrics.json", toJson(view.metrics).dump(2) + "\n");
+  writeTextFile(folder / "metrics.json", toJson(view.metrics).dump(2) + "\n");
   // The page last: once it is there, everything it describes is too.
-  report::writeTextAtomically(folder / "index.html", report::diffPage(view));
+  writeTextFile(folder / "index.html", report::diffPage(view));
 }
 
 }  // namespace sl::cli

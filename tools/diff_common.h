@@ -41,12 +41,6 @@ inline constexpr const char* kTruthLightRadiusKey = "light_radius";
 // --contact-fraction, --stencil-count, and the view flags.
 void addJudgeFlags(CLI::App& command, JudgeFlags& flags);
 
-// Checks the report folder: it may exist (as a folder), else its parent must.
-// Nothing is created. Throws UsageError.
-void checkReportFolder(const std::filesystem::path& folder);
-// Creates the folder if missing (its parent exists: checked before).
-void makeReportFolder(const std::filesystem::path& folder);
-
 // One scene and view, judged for any number of parameter sets. The truth is
 // computed once and kept while the frames' visible surfaces stay the same.
 class DiffSession {

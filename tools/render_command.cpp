@@ -23,15 +23,6 @@ struct RenderFlags {
   std::string debugPixel;  // "X,Y"
 };
 
-ImageRgba8 toSrgb8(const Frame& frame) {
-  ImageRgba8 image{frame.width, frame.height, std::vector<uint8_t>(frame.color.size() * 4)};
-  for (size_t p = 0; p < frame.color.size(); ++p) {
-    for (int c = 0; c < 3; ++c) image.rgba[4 * p + size_t(c)] = linearToSrgb8(frame.color[p][c]);
-    image.rgba[4 * p + 3] = uint8_t(std::lround(std::clamp(frame.color[p].a, 0.0f, 1.0f) * 255.0f));
-  }
-  return image;
-}
-
 ImageFloat vec4Image(const Frame& frame, const std::vector<glm::vec4>& plane, std::vector<std::string> names) {
   ImageFloat image{frame.width, frame.height, 4, std::vector<float>(plane.size() * 4), std::move(names)};
   for (size_t p = 0; p < plane.size(); ++p)
@@ -56,9 +47,8 @@ void writeAov(const std::string& name, const std::filesystem::path& path, const 
       for (int c = 0; c < 3; ++c) image.rgba[4 * p + size_t(c)] = frame.stencil[p];
     writePng(path, image);
   } else if (name == "shadow") {
-    std::vector<std::string> names;
-    for (int l = 0; l < frame.lightCount; ++l) names.push_back(frame.lightCount == 1 ? "Y" : fmt::format("light{}", l));
-    writeExr(path, ImageFloat{frame.width, frame.height, frame.lightCount, frame.visibility, names});
+    writeExr(path,
+             ImageFloat{frame.width, frame.height, frame.lightCount, frame.visibility, lightChannelNames(frame.lightCount)});
   } else if (name == "position") {
     writeExr(path, vec4Image(frame, frame.position, {"R", "G", "B", "A"}));
   } else if (name == "normal") {
@@ -136,7 +126,7 @@ int runRender(const RenderFlags& flags) {
   std::string extension = out.extension().string();
   for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (extension == ".png") {
-    writePng(out, toSrgb8(frame));
+    writePng(out, srgbImage(frame.color, frame.width, frame.height));
   } else {
     writeExr(out, vec4Image(frame, frame.color, {"R", "G", "B", "A"}));
   }

@@ -92,10 +92,10 @@ int runSweep(const SweepFlags& flags) {
 
   // Step 3: the files, the page last.
   const std::filesystem::path folder(flags.judge.report);
-  makeReportFolder(folder);
-  report::writeTextAtomically(folder / "sweep.csv", report::sweepCsv(sweep));
-  report::writeTextAtomically(folder / "sweep.json", report::sweepJson(sweep).dump(2) + "\n");
-  report::writeTextAtomically(folder / "index.html", report::sweepPage(sweep, *best, chartJs));
+  makeOutputFolder(folder);
+  writeTextFile(folder / "sweep.csv", report::sweepCsv(sweep));
+  writeTextFile(folder / "sweep.json", report::sweepJson(sweep).dump(2) + "\n");
+  writeTextFile(folder / "index.html", report::sweepPage(sweep, *best, chartJs));
   if (!flags.quiet) printSceneNotes(session.scene());
   std::cout << "report: " << (folder / "index.html").string() << " (least total error at "
             << pointText(sweep.points[sweep.best].values) << ")\n";

@@ -39,19 +39,11 @@ struct TruthFlags {
 
 // The output folder: an existing folder, or a missing one whose parent
 // exists (made only once everything else has succeeded).
-fs::path checkOutputFolder(const std::string& text, const std::vector<fs::path>& inputs) {
-  if (text.empty()) throw UsageError("--out: empty folder name");
+// The output folder, and no output file that would overwrite the input.
+fs::path checkTruthFolder(const std::string& text, const std::vector<fs::path>& inputs) {
   const fs::path dir(text);
+  checkOutputFolder(dir, "--out");
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw UsageError("--out '" + text + "' exists and is not a folder");
-  }
-  if (!fs::exists(dir, ec)) {
-    const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-    if (!fs::is_directory(parent, ec)) {
-      throw UsageError("--out '" + text + "': parent folder '" + parent.string() + "' does not exist");
-    }
-  }
   for (const char* name : {"visibility.exr", "crossings.exr", "primary.exr", "summary.json"}) {
     for (const fs::path& input : inputs) {
       if (fs::weakly_canonical(dir / name, ec) == fs::weakly_canonical(input, ec)) {
@@ -62,27 +54,6 @@ fs::path checkOutputFolder(const std::string& text, const std::vector<fs::path>&
   return dir;
 }
 
-// Text written to a temporary sibling and renamed into place, as image_io.h
-// does for images.
-void writeTextAtomically(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
-  {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    file << text;
-    file.close();
-    if (!file) {
-      std::error_code ec;
-      fs::remove(temporary, ec);
-      throw OutputError("cannot write " + path.string());
-    }
-  }
-  std::error_code ec;
-  fs::rename(temporary, path, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw OutputError("cannot write " + path.string() + ": " + ec.message());
-  }
-}
 
 nlohmann::ordered_json vec3Json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 
@@ -148,7 +119,7 @@ int runTruth(const TruthFlags& flags) {
   if (flags.view.threads < 0) throw UsageError("--threads must be >= 0");
   std::vector<fs::path> inputs;
   if (!flags.view.scenePath.empty()) inputs.push_back(flags.view.scenePath);
-  const fs::path dir = checkOutputFolder(flags.out, inputs);
+  const fs::path dir = checkTruthFolder(flags.out, inputs);
 
   // The surface points: the unshadowed technique's G-buffer.
   const Scene scene = loadScene(flags.view);
@@ -175,8 +146,7 @@ int runTruth(const TruthFlags& flags) {
   // The images.
   const int width = truth.width, height = truth.height, lights = truth.lightCount;
   const size_t pixels = size_t(width) * size_t(height);
-  std::vector<std::string> lightNames;
-  for (int l = 0; l < lights; ++l) lightNames.push_back(lights == 1 ? "Y" : fmt::format("light{}", l));
+  const std::vector<std::string> lightNames = lightChannelNames(lights);
   ImageFloat visibility{width, height, lights, truth.visibility, lightNames};
   ImageFloat crossings{width, height, 3, std::vector<float>(pixels * 3), {"light_facing", "away_facing", "total"}};
   ImageFloat primary{width, height, 1, std::vector<float>(pixels), {"Y"}};
@@ -210,14 +180,11 @@ int runTruth(const TruthFlags& flags) {
   };
 
   // Write: the folder last of all checks, then each file atomically.
-  std::error_code ec;
-  if (!fs::exists(dir, ec) && !fs::create_directory(dir, ec)) {
-    throw OutputError("cannot create folder " + dir.string() + ": " + ec.message());
-  }
+  makeOutputFolder(dir);
   writeExr(dir / "visibility.exr", visibility);
   writeExr(dir / "crossings.exr", crossings);
   writeExr(dir / "primary.exr", primary);
-  writeTextAtomically(dir / "summary.json", summary.dump(2) + "\n");
+  writeTextFile(dir / "summary.json", summary.dump(2) + "\n");
   printSceneNotes(scene);
   return 0;
 }

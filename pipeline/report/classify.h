@@ -23,7 +23,7 @@
 //                      found the receiver's own surface: the lecture's "need
 //                      a tolerance threshold (depth bias) when comparing
 //                      depths to avoid surface self shadowing"
-//                      (/work/shared/lecture-shadows-reflections.txt, "Shadow
+//                      (../shared/lecture-shadows-reflections.txt, "Shadow
 //                      Maps - Problems" and "Bias"). Doubt: a filter kernel
 //                      that blurs a shadow past its edge is then counted as
 //                      acne; the aliasing tag below separates most of those.

@@ -262,27 +262,5 @@ std::string readChartJs() {
 
 // ---- Atomic text files -----------------------------------------------------------
 
-void writeTextAtomically(const fs::path& path, const std::string& text) {
-  static std::atomic<unsigned> counter{0};
-  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  std::error_code ec;
-  if (!fs::is_directory(folder, ec)) throw OutputError("output folder does not exist: " + folder.string());
-  const fs::path temporary =
-      folder / fmt::format(".{}.tmp-{}-{}", path.filename().string(), ::getpid(), counter++);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(text.data(), std::streamsize(text.size()));
-    out.close();
-    if (!out) {
-      fs::remove(temporary, ec);
-      throw OutputError("cannot write " + path.string());
-    }
-  }
-  fs::rename(temporary, path, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw OutputError("cannot write " + path.string() + ": " + ec.message());
-  }
-}
 
 }  // namespace sl::report

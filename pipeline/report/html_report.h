@@ -41,8 +41,5 @@ std::string readChartJs();
 // &, <, >, " and ' as entities.
 std::string escapeHtml(const std::string& text);
 
-// Writes `text` to a temporary file in the same folder, then renames it over
-// `path` (a reader sees the old file or the new one whole). Throws OutputError.
-void writeTextAtomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace sl::report

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -61,20 +62,25 @@ Light::Type readLightType(const std::string& name) {
   return Light::Type::Point;
 }
 
+// The stored counts and their JSON names, written and read by one table.
+constexpr std::pair<const char*, int64_t ClassCounts::*> kCountFields[] = {
+    {"background", &ClassCounts::background},
+    {"excluded_primary_mismatch", &ClassCounts::excluded},
+    {"excluded_facing_away", &ClassCounts::facingAway},
+    {"counted", &ClassCounts::counted},
+    {"correct_lit", &ClassCounts::correctLit},
+    {"correct_shadowed", &ClassCounts::correctShadowed},
+    {"false_shadow_acne", &ClassCounts::falseShadowAcne},
+    {"false_shadow_other", &ClassCounts::falseShadowOther},
+    {"false_light_contact", &ClassCounts::falseLightContact},
+    {"false_light_other", &ClassCounts::falseLightOther},
+    {"false_shadow_aliasing", &ClassCounts::falseShadowAliasing},
+    {"false_light_aliasing", &ClassCounts::falseLightAliasing},
+};
+
 Json countsJson(const ClassCounts& c) {
   Json j;
-  j["background"] = c.background;
-  j["excluded_primary_mismatch"] = c.excluded;
-  j["excluded_facing_away"] = c.facingAway;
-  j["counted"] = c.counted;
-  j["correct_lit"] = c.correctLit;
-  j["correct_shadowed"] = c.correctShadowed;
-  j["false_shadow_acne"] = c.falseShadowAcne;
-  j["false_shadow_other"] = c.falseShadowOther;
-  j["false_light_contact"] = c.falseLightContact;
-  j["false_light_other"] = c.falseLightOther;
-  j["false_shadow_aliasing"] = c.falseShadowAliasing;
-  j["false_light_aliasing"] = c.falseLightAliasing;
+  for (const auto& [name, field] : kCountFields) j[name] = c.*field;
   // Derived totals, written for readers; not read back.
   j["false_shadow"] = c.falseShadow();
   j["false_light"] = c.falseLight();
@@ -87,18 +93,7 @@ Json countsJson(const ClassCounts& c) {
 
 ClassCounts readCounts(const Json& j) {
   ClassCounts c;
-  c.background = j.at("background").get<int64_t>();
-  c.excluded = j.at("excluded_primary_mismatch").get<int64_t>();
-  c.facingAway = j.at("excluded_facing_away").get<int64_t>();
-  c.counted = j.at("counted").get<int64_t>();
-  c.correctLit = j.at("correct_lit").get<int64_t>();
-  c.correctShadowed = j.at("correct_shadowed").get<int64_t>();
-  c.falseShadowAcne = j.at("false_shadow_acne").get<int64_t>();
-  c.falseShadowOther = j.at("false_shadow_other").get<int64_t>();
-  c.falseLightContact = j.at("false_light_contact").get<int64_t>();
-  c.falseLightOther = j.at("false_light_other").get<int64_t>();
-  c.falseShadowAliasing = j.at("false_shadow_aliasing").get<int64_t>();
-  c.falseLightAliasing = j.at("false_light_aliasing").get<int64_t>();
+  for (const auto& [name, field] : kCountFields) c.*field = j.at(name).get<int64_t>();
   return c;
 }
 

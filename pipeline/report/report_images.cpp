@@ -11,15 +11,6 @@
 
 namespace sl::report {
 
-ImageRgba8 srgbImage(const std::vector<glm::vec4>& linear, int width, int height) {
-  ImageRgba8 image{width, height, std::vector<uint8_t>(linear.size() * 4)};
-  for (size_t p = 0; p < linear.size(); ++p) {
-    for (int c = 0; c < 3; ++c) image.rgba[4 * p + size_t(c)] = linearToSrgb8(linear[p][c]);
-    image.rgba[4 * p + 3] = uint8_t(std::lround(std::clamp(linear[p].a, 0.0f, 1.0f) * 255.0f));
-  }
-  return image;
-}
-
 // ---- Error maps ------------------------------------------------------------------
 
 namespace {

@@ -14,9 +14,6 @@
 
 namespace sl::report {
 
-// Linear RGBA to 8-bit sRGB with straight alpha (row 0 at the top).
-ImageRgba8 srgbImage(const std::vector<glm::vec4>& linear, int width, int height);
-
 struct LegendEntry {
   std::string label;
   uint8_t r, g, b;

@@ -132,14 +132,8 @@ struct GroundTruth::Impl {
 GroundTruth::GroundTruth(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 GroundTruth::~GroundTruth() = default;
 
-TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::span<const Light> lights,
-                                const TruthOptions& options) const {
-  checkFrame(frame, lights.size());
-  checkOptions(options);
-  const EmbreeScene& embree = impl_->embree;
-  const int width = frame.width, height = frame.height, lightCount = int(lights.size());
+TruthFrame TruthFrame::allLit(int width, int height, int lightCount) {
   const size_t pixels = size_t(width) * size_t(height), slots = pixels * size_t(lightCount);
-
   TruthFrame truth;
   truth.width = width;
   truth.height = height;
@@ -151,6 +145,18 @@ TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::s
   truth.crossingsLightFacing.assign(pixels, 0);
   truth.crossingsAwayFacing.assign(pixels, 0);
   truth.primaryMismatch.assign(pixels, 0);
+  return truth;
+}
+
+TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::span<const Light> lights,
+                                const TruthOptions& options) const {
+  checkFrame(frame, lights.size());
+  checkOptions(options);
+  const EmbreeScene& embree = impl_->embree;
+  const int width = frame.width, height = frame.height, lightCount = int(lights.size());
+  const size_t pixels = size_t(width) * size_t(height);
+
+  TruthFrame truth = TruthFrame::allLit(width, height, lightCount);
   if (options.reflections) truth.reflectionHit.assign(pixels, glm::vec4(0.0f, 0.0f, 0.0f, -1.0f));
   if (options.aoSamples > 0) truth.ambientAccess.assign(pixels, 1.0f);
   std::vector<uint64_t> raysPerRow(size_t(height), 0);

@@ -92,6 +92,10 @@ struct TruthFrame {
   // options.aoSamples > 0.
   std::vector<float> ambientAccess;
   uint64_t raysCast = 0;  // every Embree query, primary rays included
+
+  // Every pixel lit, no occluder, no crossing, no mismatch: what compute()
+  // starts from (reflections and ambient access stay empty).
+  static TruthFrame allLit(int width, int height, int lightCount);
 };
 
 // The scene as Embree sees it: the same world-space float positions the

@@ -182,21 +182,16 @@ TEST(GltfMalformed, SchemeUri) {
 
 // tinygltf once passed URIs to wordexp(), which runs $(...) (CVE-2022-3008).
 TEST(GltfMalformed, ShellCommandInUriIsNeverRun) {
+  // The canary lives in the test's own temporary folder: if any expansion
+  // ran the command, the file would appear there.
   TempDir dir;
-  const fs::path canary = "/tmp/pwned";
-  const bool canaryExisted = fs::exists(canary);
-  const fs::path ownCanary = dir.path() / "pwned";
-  for (const fs::path& target : {canary, ownCanary}) {
-    GltfBuilder asset = test::quadAsset();
-    asset.json()["buffers"][0]["uri"] = "$(touch " + target.string() + ").bin";
-    EXPECT_THROW(loadGltf(asset.writeGltf(dir.path(), "shell")), InputError);
-    asset.json()["buffers"][0]["uri"] = "`touch " + target.string() + "`.bin";
-    EXPECT_THROW(loadGltf(asset.writeGltf(dir.path(), "shell")), InputError);
-  }
-  if (!canaryExisted) {
-    EXPECT_FALSE(fs::exists(canary));
-  }
-  EXPECT_FALSE(fs::exists(ownCanary));
+  const fs::path canary = dir.path() / "pwned";
+  GltfBuilder asset = test::quadAsset();
+  asset.json()["buffers"][0]["uri"] = "$(touch " + canary.string() + ").bin";
+  EXPECT_THROW(loadGltf(asset.writeGltf(dir.path(), "shell")), InputError);
+  asset.json()["buffers"][0]["uri"] = "`touch " + canary.string() + "`.bin";
+  EXPECT_THROW(loadGltf(asset.writeGltf(dir.path(), "shell")), InputError);
+  EXPECT_FALSE(fs::exists(canary));
 }
 
 TEST(GltfMalformed, SymlinkOutOfTheAssetFolder) {

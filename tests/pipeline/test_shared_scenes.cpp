@@ -1,4 +1,4 @@
-// Every scene in /work/shared/scenes loads, with the triangle counts their
+// Every scene in ../shared/scenes loads, with the triangle counts their
 // SOURCE.md files state ("triangles as drawn by the default scene").
 #include "gltf_fixture.h"
 #include "mesh_checks.h"

@@ -3,7 +3,7 @@ add_executable(test_report
   test_metrics.cpp
   test_html.cpp
 )
-target_link_libraries(test_report PRIVATE shadowlab_report GTest::gtest_main)
+target_link_libraries(test_report PRIVATE shadowlab_report shadowlab_truth GTest::gtest_main)
 gtest_discover_tests(test_report DISCOVERY_TIMEOUT 60)
 
 # The pages in a real browser, when Debian's chromium is installed

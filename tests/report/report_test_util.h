@@ -51,18 +51,7 @@ inline Frame makeFrame(int width, int height, const Mask& shadowed) {
 // at `blockerDistance(x, y)` (world units) from the point.
 inline truth::TruthFrame makeTruth(int width, int height, const Mask& shadowed,
                                    const std::function<float(int, int)>& blockerDistance = {}) {
-  truth::TruthFrame truth;
-  truth.width = width;
-  truth.height = height;
-  truth.lightCount = 1;
-  const size_t pixels = size_t(width) * size_t(height);
-  truth.visibility.resize(pixels);
-  truth.blockerMesh.assign(pixels, -1);
-  truth.blockerPrimitive.assign(pixels, -1);
-  truth.blockerDistance.assign(pixels, 0.0f);
-  truth.crossingsLightFacing.assign(pixels, 0);
-  truth.crossingsAwayFacing.assign(pixels, 0);
-  truth.primaryMismatch.assign(pixels, 0);
+  truth::TruthFrame truth = truth::TruthFrame::allLit(width, height, 1);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const size_t p = size_t(y) * size_t(width) + size_t(x);

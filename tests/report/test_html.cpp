@@ -59,7 +59,7 @@ class HtmlReport : public ::testing::Test {
 TEST_F(HtmlReport, DiffPageIsSelfContainedAndHoldsTheMetrics) {
   const DiffView view = sampleView();
   EXPECT_EQ(view.classification.counts.falseShadowAcne, 2 * 16);
-  writeTextAtomically(folder_ / "index.html", diffPage(view));
+  writeTextFile(folder_ / "index.html", diffPage(view));
   const std::string html = readText(folder_ / "index.html");
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(html.find("</html>"), std::string::npos);

@@ -98,14 +98,21 @@ TEST(PlanarShadow, OverlappingProjectionsDarkenOnce) {
 TEST(PlanarShadow, AddsAFloorWhenTheSceneHasNone) {
   Scene scene = makeDefaultScene();
   addDefaultViewAndLights(scene);
-  // Remove the ground: the technique must draw its own floor and shadow it.
+  // Remove the ground: without a floor the technique refuses to render;
+  // prepareScene adds one to the scene, and the technique shadows it.
   scene.meshes.erase(scene.meshes.begin() + (scene.findMesh("ground") - scene.meshes.data()));
   scene.updateBounds();
+  const Technique* technique = findTechnique("planar-shadow");
   RenderContext context({2, 64});
-  const Frame frame = findTechnique("planar-shadow")->render(context, test::smallRequest(scene), findTechnique("planar-shadow")->parse());
+  EXPECT_THROW(technique->render(context, test::smallRequest(scene), technique->parse()), InputError);
+  technique->prepareScene(scene, technique->parse());
+  const MeshInstance* floor = scene.findMesh("planar_shadow_floor");
+  ASSERT_NE(floor, nullptr);
+  const int floorId = int(floor - scene.meshes.data());
+  const Frame frame = technique->render(context, test::smallRequest(scene), technique->parse());
   int floorPixels = 0, shadowedFloor = 0;
   for (size_t p = 0; p < frame.meshId.size(); ++p) {
-    if (frame.meshId[p] != int(scene.meshes.size())) continue;
+    if (frame.meshId[p] != floorId) continue;
     ++floorPixels;
     shadowedFloor += frame.visibility[p * frame.lightCount] == 0.0f;
   }

@@ -43,6 +43,7 @@ TEST_P(SceneRender, BothTechniquesDrawTheScene) {
   RenderContext context({2, 32});
   for (const char* name : {"unshadowed", "planar-shadow"}) {
     const Technique* technique = findTechnique(name);
+    technique->prepareScene(scene, technique->parse());
     const Frame frame = technique->render(context, request, technique->parse());
     size_t covered = 0, shadowed = 0;
     for (size_t p = 0; p < frame.color.size(); ++p) {
