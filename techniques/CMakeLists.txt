@@ -3,6 +3,7 @@ add_library(shadowlab_techniques STATIC
   technique.cpp
   unshadowed.cpp
   planar_shadow.cpp
+  light_depth_map.cpp
   shadow_map.cpp
 )
 target_include_directories(shadowlab_techniques PUBLIC ${PROJECT_SOURCE_DIR})

@@ -39,13 +39,4 @@ class ShadowMapTechnique : public Technique {
               Frame& frame) const override;
 };
 
-// The light's clip-from-world matrix for a map that sees the whole scene
-// (orthographic for directional lights, perspective otherwise), and the
-// world size of one map texel at the scene's centre.
-struct LightView {
-  glm::mat4 clipFromWorld{1.0f};
-  float texelWorldSize = 0.0f;
-};
-LightView fitLightView(const Scene& scene, const Light& light, int mapSize);
-
 }  // namespace sl

@@ -50,6 +50,9 @@ struct FrameRequest {
   Camera camera;
   std::vector<Light> lights;
   int width = 0, height = 0;
+  // Fill Frame::shadowCaster when the technique can (diagnostics: the diff
+  // report tells acne from other false shadow by it; costs a color target).
+  bool recordShadowCasters = false;
 };
 
 class Technique {

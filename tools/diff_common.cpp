@@ -67,6 +67,7 @@ DiffSession::DiffSession(const JudgeFlags& flags)
   technique_->prepareScene(scene_, technique_->parse(flags.sets));
   request_ = makeRequest(scene_, flags.view);
   request_.scene = &scene_;
+  request_.recordShadowCasters = true;  // lets the report tell acne from other false shadow
   if (request_.lights.empty()) throw UsageError("the scene has no light to judge");
   if (flags.judgeLight < 0 || size_t(flags.judgeLight) >= request_.lights.size())
     throw UsageError("--judge-light " + std::to_string(flags.judgeLight) + ": the scene has " +

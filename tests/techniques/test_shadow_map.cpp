@@ -8,7 +8,7 @@
 #include "pipeline/errors.h"
 #include "pipeline/report/classify.h"
 #include "pipeline/truth/ground_truth.h"
-#include "techniques/shadow_map.h"
+#include "techniques/light_depth_map.h"
 #include "technique_test_util.h"
 
 namespace sl {

@@ -1,0 +1,142 @@
+#include "techniques/light_depth_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "pipeline/errors.h"
+
+namespace sl {
+
+namespace {
+
+glm::vec3 anyPerpendicular(const glm::vec3& v) {
+  return std::abs(v.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+}
+
+}  // namespace
+
+LightView fitLightView(const Scene& scene, const Light& light, int mapSize) {
+  const glm::vec3 centre = 0.5f * (scene.boundsMin + scene.boundsMax);
+  const float radius = std::max(0.5f * glm::length(scene.boundsMax - scene.boundsMin), 1e-4f);
+  LightView view;
+  if (light.type == Light::Type::Directional) {
+    // Looking along the light's direction at the centre, from outside the
+    // bounding sphere; an orthographic box holding it.
+    const glm::vec3 eye = centre - light.direction * (2.0f * radius);
+    const glm::mat4 viewFromWorld = glm::lookAtRH(eye, centre, anyPerpendicular(light.direction));
+    const glm::mat4 clipFromView = glm::orthoRH_NO(-radius, radius, -radius, radius, radius * 0.5f, radius * 3.5f);
+    view.clipFromWorld = clipFromView * viewFromWorld;
+    view.texelWorldSize = 2.0f * radius / float(mapSize);
+    return view;
+  }
+  // Point and spot lights: a perspective frustum from the light towards the
+  // centre (spot: along its axis, as wide as its cone).
+  const float distance = glm::length(centre - light.position);
+  const glm::vec3 axis = light.type == Light::Type::Spot
+                             ? light.direction
+                             : (distance > 0.0f ? (centre - light.position) / distance : glm::vec3(0, -1, 0));
+  float halfAngle = light.type == Light::Type::Spot ? light.outerConeAngle
+                                                    : (distance > radius ? std::asin(radius / distance) : 1.45f);
+  halfAngle = std::clamp(halfAngle, 0.01f, 1.45f);  // below 83 degrees: a perspective map needs a finite frustum
+  const float nearPlane = std::max(distance - radius, radius * 1e-3f);
+  const float farPlane = distance + radius;
+  const glm::mat4 viewFromWorld = glm::lookAtRH(light.position, light.position + axis, anyPerpendicular(axis));
+  const glm::mat4 clipFromView = glm::perspectiveRH_NO(2.0f * halfAngle, 1.0f, nearPlane, farPlane);
+  view.clipFromWorld = clipFromView * viewFromWorld;
+  view.texelWorldSize = 2.0f * distance * std::tan(halfAngle) / float(mapSize);
+  return view;
+}
+
+int mapSizeParameter(const ParameterSet& parameters, std::string_view technique) {
+  const float size = parameters.number("size");
+  if (!(size >= 16 && size <= float(raster::kMaxFramebufferSide)) || size != std::floor(size)) {
+    throw InputError(std::string(technique) + ": size must be a whole number of texels in [16, " +
+                     std::to_string(raster::kMaxFramebufferSide) + "]");
+  }
+  return int(size);
+}
+
+void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items, const LightView& view, int size,
+                         const raster::RenderState& state, bool recordCasters, LightDepthMap& map) {
+  raster::Rasterizer& rasterizer = context.rasterizer;
+  // Role names keep the two layouts apart in the pool (a depth-only map is
+  // a quarter of the memory).
+  raster::Framebuffer& target = recordCasters
+                                    ? context.framebuffers.get("light-depth-casters", {size, size, 1, true, false})
+                                    : context.framebuffers.get("light-depth", {size, size, 0, true, false});
+  raster::ClearValues clear;
+  clear.color = glm::vec4(-1.0f);
+  rasterizer.clear(target, clear);
+  const glm::mat4 clipFromWorld = view.clipFromWorld;
+  for (const DrawItem& item : items) {
+    const MeshInstance& mesh = *item.mesh;
+    const Material& material = *item.material;
+    const Texture* texture = item.baseColorTexture;
+    // Alpha-masked texels let light through, as the truth's shadow rays see
+    // them; blended surfaces cast like opaque ones (the truth's rule too).
+    const bool masked = material.alphaMode == Material::AlphaMode::Mask;
+    const bool sampleAlpha = masked && texture;
+    raster::DrawCall call;
+    call.state = state;
+    call.vertexCount = uint32_t(mesh.positions.size());
+    call.indices = mesh.indices;
+    call.varyingCount = sampleAlpha ? 2 : 0;
+    call.vertexShader = [&mesh, clipFromWorld, sampleAlpha](uint32_t i, raster::VertexOut& out) {
+      out.clip = clipFromWorld * glm::vec4(mesh.positions[i], 1.0f);
+      if (sampleAlpha) {
+        out.varyings[0] = mesh.texcoords[i].x;
+        out.varyings[1] = mesh.texcoords[i].y;
+      }
+    };
+    if (masked || recordCasters) {
+      call.shaderMayDiscard = masked;
+      const float id = float(item.meshId);
+      call.fragmentShader = [&material, texture, masked, id](const raster::FragmentIn& in, raster::FragmentOut& out) {
+        if (masked) {
+          float alpha = material.baseColorFactor.a;
+          if (texture) alpha *= texture->sample({in.varyings[0], in.varyings[1]}).a;
+          if (alpha < material.alphaCutoff) return false;
+        }
+        out.color[0] = glm::vec4(id);
+        return true;
+      };
+    }
+    rasterizer.draw(target, std::move(call));
+  }
+  rasterizer.finish();
+
+  map.size = size;
+  map.view = view;
+  map.depth.assign(target.depth().begin(), target.depth().end());
+  if (recordCasters) {
+    const auto& ids = target.color(0);
+    map.caster.resize(ids.size());
+    for (size_t t = 0; t < ids.size(); ++t) map.caster[t] = int32_t(ids[t].x);
+  } else {
+    map.caster.clear();
+  }
+}
+
+std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& pWorld) {
+  const glm::vec4 clip = view.clipFromWorld * glm::vec4(pWorld, 1.0f);
+  if (!(clip.w > 0.0f)) return std::nullopt;  // behind a perspective light
+  const glm::vec3 ndc = glm::vec3(clip) / clip.w;
+  if (!(std::abs(ndc.x) <= 1.0f && std::abs(ndc.y) <= 1.0f && ndc.z <= 1.0f)) return std::nullopt;
+  // Window coordinates of the light pass (conventions.h: row 0 at the top).
+  MapPoint point;
+  point.x = (ndc.x * 0.5f + 0.5f) * float(size);
+  point.y = (0.5f - ndc.y * 0.5f) * float(size);
+  point.depth = ndc.z * 0.5f + 0.5f;
+  return point;
+}
+
+glm::vec3 biasedReceiver(const Light& light, const LightView& view, const glm::vec3& pWorld, const glm::vec3& normal,
+                         float constantBiasWorld, float normalOffsetTexels) {
+  glm::vec3 p = pWorld + normal * (normalOffsetTexels * view.texelWorldSize);
+  return p + directionToLight(light, p) * constantBiasWorld;
+}
+
+}  // namespace sl

@@ -1,0 +1,74 @@
+// What every shadow-map technique shares (lecture, "Shadow Maps"): the
+// light's view fitted to the scene, the depth map rendered from it by the
+// project's rasterizer (with the id of the mesh that wrote each texel, so the
+// diff report can tell self-shadowing acne from other false shadow), and the
+// receiver's way into the map with the classic biases.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "pipeline/passes.h"
+#include "pipeline/render_context.h"
+#include "pipeline/scene.h"
+#include "techniques/technique.h"
+
+namespace sl {
+
+// The light's clip-from-world matrix and the world size of one map texel at
+// the fitted volume's centre.
+struct LightView {
+  glm::mat4 clipFromWorld{1.0f};
+  float texelWorldSize = 0.0f;
+};
+
+// A view that sees the whole scene: orthographic for directional lights,
+// fitted to the bounding sphere; perspective for spot lights (the cone) and
+// point lights (a frustum from the light holding the bounding sphere).
+LightView fitLightView(const Scene& scene, const Light& light, int mapSize);
+
+// The map side from the technique's `size` parameter: a whole number of
+// texels in [16, 16384], else InputError naming the technique.
+int mapSizeParameter(const ParameterSet& parameters, std::string_view technique);
+
+// A depth map rendered from a light. Window depth in [0, 1] (1: nothing),
+// row 0 at the top, as the rasterizer writes it; caster[t] is the mesh id
+// of the surface that wrote texel t, -1 for none (empty unless requested).
+struct LightDepthMap {
+  int size = 0;
+  LightView view;
+  std::vector<float> depth;
+  std::vector<int32_t> caster;
+
+  float depthAt(int x, int y) const { return depth[size_t(y) * size_t(size) + size_t(x)]; }
+  int32_t casterAt(int x, int y) const { return caster.empty() ? -1 : caster[size_t(y) * size_t(size) + size_t(x)]; }
+};
+
+// Renders every opaque and masked item's depth from `view` with `state`
+// (depth test, polygon offset, cull...; single-sided materials cull back
+// faces when the state does not cull), into `map` (memory reused). With
+// recordCasters the pass also writes the mesh id per texel.
+void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items, const LightView& view, int size,
+                         const raster::RenderState& state, bool recordCasters, LightDepthMap& map);
+
+// A world point in the map: continuous texel coordinates (x right, y down,
+// texel centres at +0.5) and window depth. nullopt when the point lies
+// outside the light's frustum (beside the map, beyond its far plane, or
+// behind a perspective light): such points are lit by convention.
+struct MapPoint {
+  float x = 0.0f, y = 0.0f;
+  float depth = 0.0f;
+};
+std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& pWorld);
+
+// The receiver moved by the normal offset (texels of the map, along the
+// surface's face normal) and the constant bias (world units towards the
+// light), the two biases applied before the transform into the map.
+glm::vec3 biasedReceiver(const Light& light, const LightView& view, const glm::vec3& pWorld, const glm::vec3& normal,
+                         float constantBiasWorld, float normalOffsetTexels);
+
+}  // namespace sl
