@@ -42,10 +42,42 @@ std::string oneLine(const std::string& text) {
   return line.empty() ? "no details given" : line;
 }
 
+// The JSON text of the file: the whole .gltf, or a GLB's first chunk (glTF
+// 2.0 §4.4: 12-byte header, then chunk length, chunk type, chunk data).
+std::string_view jsonText(const std::vector<unsigned char>& bytes, bool binary) {
+  const char* data = reinterpret_cast<const char*>(bytes.data());
+  if (!binary) return {data, bytes.size()};
+  if (bytes.size() < 20) return {};
+  uint32_t length = 0;
+  std::memcpy(&length, data + 12, 4);
+  return {data + 20, std::min<size_t>(length, bytes.size() - 20)};
+}
+
+// Refuses JSON nested deeper than the limit before any parser recurses
+// through it. Brackets inside strings (with their escapes) do not count.
+void checkJsonDepth(std::string_view json) {
+  int depth = 0;
+  bool inString = false;
+  for (size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (inString) {
+      if (c == '\\') ++i;
+      else if (c == '"') inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limits::kMaxJsonDepth) fail("JSON is nested deeper than {} levels", limits::kMaxJsonDepth);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 tinygltf::Model parse(const fs::path& file, DeferredImages& images, std::vector<std::string>& log) {
   // Size limits before anything is parsed.
   const std::vector<unsigned char> bytes = readWholeFileLimited(file);
   const bool binary = isBinary(file, bytes);
+  checkJsonDepth(jsonText(bytes, binary));
 
   // tinygltf with our file access and deferred image decoding.
   AssetFolder folder = makeAssetFolder(file);

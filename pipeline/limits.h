@@ -22,6 +22,11 @@ inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{64} << 20;
 /// Deepest node hierarchy accepted; a root node has depth 0.
 inline constexpr int kMaxNodeDepth = 1024;
 
+/// Deepest nesting of JSON arrays and objects. tinygltf 2.7 copies `extras`
+/// recursively, one stack frame per level: some 20,000 levels overflow the
+/// stack. A glTF document needs about 10; extras get room to spare.
+inline constexpr int kMaxJsonDepth = 256;
+
 /// Most elements one accessor may declare. A bufferView bounds the count of a
 /// dense accessor already; this also bounds sparse accessors without one,
 /// which glTF 2.0 §3.6.2.3 initialises to zeros of any declared count.

@@ -11,5 +11,6 @@ cmake --build build-sanitize -j"$jobs"
 # Leaks in third-party libraries' static initialisation are not ours to fix;
 # real leaks in our code still fail the run (detect_leaks stays on).
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export SHADOWLAB_NO_MEMORY_LIMIT=1  # ASan reserves terabytes of address space
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 ctest --test-dir build-sanitize --output-on-failure -j"$jobs"

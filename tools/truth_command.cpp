@@ -7,7 +7,9 @@
 //                   1 lit, 0 shadowed, the fraction for area lights
 //   crossings.exr   first light: light-facing, away-facing, total crossings
 //   primary.exr     1 where Embree and the rasterizer see different surfaces
-//   summary.json    scene, camera, lights, options, pixel counts, rays, time
+//   summary.json    scene, camera, lights, options, pixel counts, rays: the
+//                   same bytes for any thread count and run
+//   timing.json     threads and seconds, which vary from run to run
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -44,7 +46,7 @@ fs::path checkTruthFolder(const std::string& text, const std::vector<fs::path>& 
   const fs::path dir(text);
   checkOutputFolder(dir, "--out");
   std::error_code ec;
-  for (const char* name : {"visibility.exr", "crossings.exr", "primary.exr", "summary.json"}) {
+  for (const char* name : {"visibility.exr", "crossings.exr", "primary.exr", "summary.json", "timing.json"}) {
     for (const fs::path& input : inputs) {
       if (fs::weakly_canonical(dir / name, ec) == fs::weakly_canonical(input, ec)) {
         throw UsageError("--out '" + text + "': " + name + " would overwrite the input");
@@ -170,10 +172,12 @@ int runTruth(const TruthFlags& flags) {
       {"options",
        {{"light_radius", options.lightRadius},
         {"area_samples", options.areaSamples},
-        {"seed", options.seed},
-        {"threads", options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency())}}},
+        {"seed", options.seed}}},
       {"counts", countsJson(frame, truth)},
       {"rays", truth.raysCast},
+  };
+  const nlohmann::ordered_json timing = {
+      {"threads", options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency())},
       {"build_seconds", buildSeconds},
       {"seconds", traceSeconds},
       {"rays_per_second", traceSeconds > 0.0 ? double(truth.raysCast) / traceSeconds : 0.0},
@@ -185,6 +189,7 @@ int runTruth(const TruthFlags& flags) {
   writeExr(dir / "crossings.exr", crossings);
   writeExr(dir / "primary.exr", primary);
   writeTextFile(dir / "summary.json", summary.dump(2) + "\n");
+  writeTextFile(dir / "timing.json", timing.dump(2) + "\n");
   printSceneNotes(scene);
   return 0;
 }

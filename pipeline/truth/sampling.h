@@ -49,7 +49,8 @@ inline glm::vec2 stratifiedSample(int k, int n, PixelRng& rng) {
   const int gy = std::max(1, n / gx);
   const float u = rng.next(), v = rng.next();
   if (k >= gx * gy) return {u, v};
-  return {(float(k % gx) + u) / float(gx), (float(k / gx) + v) / float(gy)};
+  const int column = k % gx, row = k / gx;  // the stratum: integer division on purpose
+  return {(float(column) + u) / float(gx), (float(row) + v) / float(gy)};
 }
 
 // Shirley and Chiu's concentric map from the unit square to the unit disk.

@@ -8,3 +8,8 @@ add_executable(test_scenes test_scenes.cpp)
 target_link_libraries(test_scenes PRIVATE shadowlab_techniques GTest::gtest_main)
 target_compile_definitions(test_scenes PRIVATE SHADOWLAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Same bytes for 1, 2 and 7 threads and across runs, for every technique.
+add_test(NAME determinism_gate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/determinism_gate.sh $<TARGET_FILE:shadowlab> ${PROJECT_SOURCE_DIR}/../shared)
+set_tests_properties(determinism_gate PROPERTIES TIMEOUT 900)

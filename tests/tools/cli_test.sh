@@ -3,15 +3,10 @@
 #   usage: cli_test.sh SHADOWLAB SHARED_DIR
 # Bad input must give one line on stderr, exit status 2, and no output file.
 set -uo pipefail
+# shellcheck source=/dev/null
+source "$(dirname "$0")/checks.sh"
 shadowlab=$1
 shared=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-
-pass() { passed=$((passed + 1)); }
-fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
 
 # expect_error NAME OUTPUT_FILE ARGS...: exit 2, one stderr line, no OUTPUT_FILE.
 expect_error() {
@@ -124,7 +119,7 @@ expect_ok "truth" truth --width 96 --height 64 --out "$work/truth"
 for f in visibility.exr crossings.exr primary.exr summary.json; do
   [[ -s $work/truth/$f ]] && pass || fail "truth wrote $f"
 done
-grep -q '"rays_per_second"' "$work/truth/summary.json" && grep -q '"mismatched"' "$work/truth/summary.json" \
+grep -q '"rays_per_second"' "$work/truth/timing.json" && grep -q '"mismatched"' "$work/truth/summary.json" \
   && pass || fail "truth summary holds rays per second and mismatch counts"
 for threads in 1 2 3; do
   expect_ok "truth threads $threads" truth --width 64 --height 48 --threads "$threads" --light-radius 0.2 \
@@ -226,5 +221,21 @@ expect_error "negative swept radius" "$work/sweep-bad" sweep --technique unshado
 expect_ok "render shadow-map" render --technique shadow-map --set size=512 --width 64 --height 36 --out "$work/sm.png"
 expect_error "shadow-map size 0" "$work/sm0.png" render --technique shadow-map --set size=0 --out "$work/sm0.png"
 
-echo "cli: $passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+# An interrupted run leaves the old file or the whole new one, never a part
+# of it: outputs go to a temporary file in the same folder, renamed into
+# place. Killed at several moments, before, during and after the write.
+expect_ok "reference for the interrupted writes" render --width 1200 --height 900 --out "$work/whole.exr"
+for delay in 0.05 0.2 0.4 0.6 0.8 1.0 1.5 2.5; do
+  printf 'the user'"'"'s old file' >"$work/kept.exr"
+  cp "$work/kept.exr" "$work/old.exr"
+  "$shadowlab" render --width 1200 --height 900 --out "$work/kept.exr" >/dev/null 2>&1 </dev/null &
+  pid=$!
+  sleep "$delay"
+  kill -KILL "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  if cmp -s "$work/kept.exr" "$work/old.exr" || cmp -s "$work/kept.exr" "$work/whole.exr"; then pass
+  else fail "killed after ${delay}s: the output is neither the old file nor the new one"; fi
+done
+rm -f "$work"/.kept.exr.tmp-*  # a killed run cannot remove its temporary file
+
+summary "cli"

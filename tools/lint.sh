@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# clang-tidy with the checks in .clang-tidy over every source file of the
+# project (not the tests), using build/compile_commands.json. Any warning
+# fails.
+#   usage: tools/lint.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[[ -f build/compile_commands.json ]] || tools/setup.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+mapfile -t sources < <(git ls-files 'raster/*.cpp' 'pipeline/*.cpp' 'techniques/*.cpp' 'tools/*.cpp')
+run-clang-tidy -quiet -p build -j "$jobs" "${sources[@]}" 2>&1 | grep -v '^[0-9]* warnings generated' >build/lint.log || true
+if grep -qE 'warning:|error:' build/lint.log; then
+  grep -E -A3 'warning:|error:' build/lint.log
+  echo "lint: clang-tidy found problems (build/lint.log)" >&2
+  exit 1
+fi
+echo "lint: ${#sources[@]} files clean"

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Builds the rasterizer and technique tests with ThreadSanitizer in
+# build-tsan/ and runs the threaded ones: the raster suite (its determinism
+# tests draw with 1 to 8 workers) and every technique test.
+#   usage: tools/tsan.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/setup.sh packages
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADOWLAB_SANITIZE=thread >/dev/null
+cmake --build build-tsan -j"$jobs" --target test_raster test_techniques
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
+build-tsan/tests/raster/test_raster
+build-tsan/tests/techniques/test_techniques
