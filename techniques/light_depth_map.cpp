@@ -6,7 +6,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "pipeline/blended_pass.h"
 #include "pipeline/errors.h"
+#include "techniques/unshadowed.h"
 
 namespace sl {
 
@@ -137,6 +139,71 @@ glm::vec3 biasedReceiver(const Light& light, const LightView& view, const glm::v
                          float constantBiasWorld, float normalOffsetTexels) {
   glm::vec3 p = pWorld + normal * (normalOffsetTexels * view.texelWorldSize);
   return p + directionToLight(light, p) * constantBiasWorld;
+}
+
+std::vector<TechniqueParameter> depthBiasParameters() {
+  return {
+      {"constant_bias", "0.02", "world units", "the receiver moves this far towards the light before the test"},
+      {"slope_bias", "1.5", "GL polygon offset factor", "slope-scaled bias of the light pass"},
+      {"offset_units", "2", "depth-resolution steps", "GL polygon offset units of the light pass"},
+      {"normal_offset", "0", "texels", "the receiver moves this many map texels along its normal"},
+  };
+}
+
+DepthBias depthBiasFrom(const ParameterSet& parameters) {
+  return {parameters.number("constant_bias"), parameters.number("slope_bias"), parameters.number("offset_units"),
+          parameters.number("normal_offset")};
+}
+
+raster::RenderState lightPassState(const DepthBias& bias) {
+  raster::RenderState state;
+  state.depth.testEnabled = true;
+  state.polygonOffset = {true, bias.slopeFactor, bias.offsetUnits};
+  return state;
+}
+
+std::optional<MapPoint> receiverInMap(const Light& light, const LightDepthMap& map, const glm::vec3& pWorld,
+                                      const glm::vec3& normal, const DepthBias& bias) {
+  const glm::vec3 receiver =
+      biasedReceiver(light, map.view, pWorld, normal, bias.constantWorld, bias.normalOffsetTexels);
+  return toMap(map.view, map.size, receiver);
+}
+
+ShadowSample compareNearest(const LightDepthMap& map, const MapPoint& point) {
+  const int tx = std::min(int(point.x), map.size - 1), ty = std::min(int(point.y), map.size - 1);
+  if (point.depth <= map.depthAt(tx, ty)) return {1.0f, -1};
+  return {0.0f, map.casterAt(tx, ty)};
+}
+
+void renderShadowedFrame(RenderContext& context, const FrameRequest& request, std::span<const DrawItem> items,
+                         const std::function<ReceiverTest(const Light& light)>& prepareLight, Frame& frame) {
+  raster::Rasterizer& rasterizer = context.rasterizer;
+
+  // The camera's G-buffer first: the points to test.
+  const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
+  raster::Framebuffer& gbuffer = context.framebuffers.get("gbuffer", gbufferDesc(request.width, request.height));
+  drawGBuffer(rasterizer, gbuffer, items, clipFromWorld, request.camera.eye);
+  frameFromGBuffer(rasterizer, gbuffer, int(request.lights.size()), frame);
+  const size_t lightCount = request.lights.size();
+  const size_t pixels = size_t(frame.width) * size_t(frame.height);
+  if (request.recordShadowCasters) frame.shadowCaster.assign(pixels * lightCount, -1);
+
+  // Per light: its maps, then the test for every covered pixel (each row
+  // writes only its own pixels: the same bytes for any thread count).
+  for (size_t l = 0; l < lightCount; ++l) {
+    const ReceiverTest test = prepareLight(request.lights[l]);
+    const int width = frame.width;
+    rasterizer.parallelFor(frame.height, [&](int y) {
+      for (size_t p = size_t(y) * size_t(width), end = p + size_t(width); p < end; ++p) {
+        if (frame.position[p].w <= 0.0f) continue;
+        const ShadowSample sample = test(glm::vec3(frame.position[p]), glm::vec3(frame.normal[p]));
+        frame.visibility[p * lightCount + l] = sample.visibility;
+        if (request.recordShadowCasters) frame.shadowCaster[p * lightCount + l] = sample.caster;
+      }
+    });
+  }
+  shadeLambert(rasterizer, gbuffer, request.lights, frame);
+  drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
 }
 
 }  // namespace sl

@@ -5,6 +5,7 @@
 // receiver's way into the map with the classic biases.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -70,5 +71,47 @@ std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& 
 // light), the two biases applied before the transform into the map.
 glm::vec3 biasedReceiver(const Light& light, const LightView& view, const glm::vec3& pWorld, const glm::vec3& normal,
                          float constantBiasWorld, float normalOffsetTexels);
+
+// The bias parameters every depth-map technique declares, with shadow-map's
+// defaults: constant_bias (world units), slope_bias (GL polygon offset
+// factor), offset_units (depth-resolution steps), normal_offset (texels).
+std::vector<TechniqueParameter> depthBiasParameters();
+
+struct DepthBias {
+  float constantWorld = 0.0f;       // the receiver moves this far towards the light
+  float slopeFactor = 0.0f;         // glPolygonOffset factor of the light pass
+  float offsetUnits = 0.0f;         // glPolygonOffset units of the light pass
+  float normalOffsetTexels = 0.0f;  // the receiver moves this many texels along its normal
+};
+DepthBias depthBiasFrom(const ParameterSet& parameters);
+
+// The light pass's state: depth test LESS with writes, the bias's polygon
+// offset, no culling (every face casts, as every surface stops the truth's
+// shadow rays).
+raster::RenderState lightPassState(const DepthBias& bias);
+
+// The receiver's point in the map: biasedReceiver, then toMap.
+std::optional<MapPoint> receiverInMap(const Light& light, const LightDepthMap& map, const glm::vec3& pWorld,
+                                      const glm::vec3& normal, const DepthBias& bias);
+
+// What a shadow test found at one receiver: visibility in [0, 1] and the
+// mesh that shadows it (-1: none, or not recorded).
+struct ShadowSample {
+  float visibility = 1.0f;
+  int32_t caster = -1;
+};
+
+// The basic comparison (GL NEAREST with COMPARE_REF_TO_TEXTURE, LEQUAL): lit
+// when the point's depth is at most the depth of the texel it falls in.
+ShadowSample compareNearest(const LightDepthMap& map, const MapPoint& point);
+
+// The frame of a depth-map technique: the camera's G-buffer, then per light
+// `prepareLight` (which renders that light's maps and returns the per-point
+// test) run on every covered pixel in parallel rows, then the shared Lambert
+// shading and blended surfaces. The test gets the G-buffer's world position
+// and face normal; Frame::shadowCaster is filled when the request asks.
+using ReceiverTest = std::function<ShadowSample(const glm::vec3& pWorld, const glm::vec3& normal)>;
+void renderShadowedFrame(RenderContext& context, const FrameRequest& request, std::span<const DrawItem> items,
+                         const std::function<ReceiverTest(const Light& light)>& prepareLight, Frame& frame);
 
 }  // namespace sl
