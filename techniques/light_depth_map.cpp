@@ -206,4 +206,27 @@ void renderShadowedFrame(RenderContext& context, const FrameRequest& request, st
   drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
 }
 
+ReceiverTest lightDepthMapTest(RenderContext& context, std::span<const DrawItem> items, const Scene& scene,
+                               const Light& light, int size, const DepthBias& bias, bool recordCasters,
+                               MapComparison compare, LightDepthMap& map) {
+  renderLightDepthMap(context, items, fitLightView(scene, light, size), size, lightPassState(bias), recordCasters, map);
+  return [&light, &map, bias, compare = std::move(compare)](const glm::vec3& pWorld, const glm::vec3& normal) {
+    const std::optional<MapPoint> point = receiverInMap(light, map, pWorld, normal, bias);
+    return point ? compare(map, *point) : ShadowSample{};
+  };
+}
+
+void renderWithLightDepthMaps(RenderContext& context, const FrameRequest& request, int size, const DepthBias& bias,
+                              const MapComparison& compare, Frame& frame) {
+  const std::vector<DrawItem> items = makeDrawList(*request.scene);
+  LightDepthMap map;
+  renderShadowedFrame(
+      context, request, items,
+      [&](const Light& light) {
+        return lightDepthMapTest(context, items, *request.scene, light, size, bias, request.recordShadowCasters,
+                                 compare, map);
+      },
+      frame);
+}
+
 }  // namespace sl

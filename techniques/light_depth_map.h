@@ -114,4 +114,18 @@ using ReceiverTest = std::function<ShadowSample(const glm::vec3& pWorld, const g
 void renderShadowedFrame(RenderContext& context, const FrameRequest& request, std::span<const DrawItem> items,
                          const std::function<ReceiverTest(const Light& light)>& prepareLight, Frame& frame);
 
+// The 2D path for one light: renders its map (fitLightView, lightPassState)
+// into `map` and returns the test that moves a receiver into it
+// (receiverInMap) and judges it with `compare`; outside the light's frustum
+// a receiver is lit. `map` and `light` must outlive the test.
+using MapComparison = std::function<ShadowSample(const LightDepthMap& map, const MapPoint& point)>;
+ReceiverTest lightDepthMapTest(RenderContext& context, std::span<const DrawItem> items, const Scene& scene,
+                               const Light& light, int size, const DepthBias& bias, bool recordCasters,
+                               MapComparison compare, LightDepthMap& map);
+
+// A whole frame of a technique with one 2D map per light (shadow-map, pcf):
+// renderShadowedFrame with lightDepthMapTest for every light.
+void renderWithLightDepthMaps(RenderContext& context, const FrameRequest& request, int size, const DepthBias& bias,
+                              const MapComparison& compare, Frame& frame);
+
 }  // namespace sl

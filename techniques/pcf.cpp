@@ -152,24 +152,10 @@ std::vector<TechniqueParameter> PcfTechnique::parameters() const {
 
 void PcfTechnique::render(RenderContext& context, const FrameRequest& request, const ParameterSet& parameters,
                           Frame& frame) const {
-  const int size = mapSizeParameter(parameters, name());
-  const DepthBias bias = depthBiasFrom(parameters);
   const PcfFilter filter = pcfFilterFrom(parameters);
-  const Scene& scene = *request.scene;
-  const std::vector<DrawItem> items = makeDrawList(scene);
-  const raster::RenderState lightState = lightPassState(bias);
-  LightDepthMap map;
-  renderShadowedFrame(
-      context, request, items,
-      [&](const Light& light) -> ReceiverTest {
-        renderLightDepthMap(context, items, fitLightView(scene, light, size), size, lightState,
-                            request.recordShadowCasters, map);
-        return [&](const glm::vec3& pWorld, const glm::vec3& normal) {
-          const std::optional<MapPoint> point = receiverInMap(light, map, pWorld, normal, bias);
-          return point ? pcfSample(map, *point, filter) : ShadowSample{};  // outside the frustum: lit
-        };
-      },
-      frame);
+  renderWithLightDepthMaps(
+      context, request, mapSizeParameter(parameters, name()), depthBiasFrom(parameters),
+      [&filter](const LightDepthMap& map, const MapPoint& point) { return pcfSample(map, point, filter); }, frame);
 }
 
 }  // namespace sl
