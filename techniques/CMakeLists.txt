@@ -6,6 +6,7 @@ add_library(shadowlab_techniques STATIC
   light_depth_map.cpp
   shadow_map.cpp
   pcf.cpp
+  cube_shadow_map.cpp
 )
 target_include_directories(shadowlab_techniques PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadowlab_techniques PUBLIC shadowlab_pipeline shadowlab_raster)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/errors.h"
+#include "techniques/cube_shadow_map.h"
 #include "techniques/pcf.h"
 #include "techniques/planar_shadow.h"
 #include "techniques/shadow_map.h"
@@ -61,6 +62,7 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<PlanarShadowTechnique>());
     all.push_back(std::make_unique<ShadowMapTechnique>());
     all.push_back(std::make_unique<PcfTechnique>());
+    all.push_back(std::make_unique<CubeShadowMapTechnique>());
     return all;
   }();
   return registry;

@@ -1,4 +1,5 @@
 add_executable(test_techniques
+  test_cube_shadow_map.cpp
   test_pcf.cpp
   test_planar_shadow.cpp
   test_shadow_map.cpp
