@@ -47,11 +47,19 @@
 //   samples         poisson taps, 1..64 (default 16; grid ignores it)
 // Frame::shadowCaster: the caster of the heaviest occluding comparison
 // (the first in tap order on ties), -1 when every comparison is lit.
-// Expected artifacts: those of shadow-map, softened; acne shows as a faint
-// pattern rather than stripes; a kernel wider than the bias allows for
-// darkens lit surfaces near their own silhouettes (the receiver's
-// neighbourhood in the map reaches surfaces closer to the light), counted
-// as acne; soft edges of a constant width in texels, not a penumbra.
+// Expected artifacts: shadow-map's, with edges softened over a constant
+// width in texels (not a penumbra that grows with the occluder's distance).
+// PCF acne: the taps compare the receiver with texel centres up to
+// reach + 1 texels away per axis (reach (kernel-1)/2 for the grid, kernel/2
+// for Poisson), which on a plane of depth slope m per texel lie up to
+// 2 (reach + 1) m nearer the light; GL's polygon offset adds only
+// slope_bias * m (m = max(|dz/dx|, |dz/dy|)). With slope_bias below
+// 2 (reach + 1) (grid: kernel + 1) lit slopes get a moire of partial shadow,
+// mostly above the 0.5 threshold, so the false counts hardly show it and the
+// visibility error (MAE) does; a slope bias that large trades it for
+// peter-panning at contact. Near a convex silhouette the footprint reaches
+// surfaces nearer the light (a box's top seen from its side): a lit rim
+// shows partial shadow there too.
 #pragma once
 
 #include <vector>
