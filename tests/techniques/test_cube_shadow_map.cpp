@@ -209,7 +209,8 @@ WallCheck checkWallGrid(const RoomCube& room, int wall, const WallGrid& grid, in
   for (int j = 0; j < grid.countV; ++j)
     for (int i = 0; i < grid.countU; ++i) {
       const glm::vec2 uv = uvAt(i, j);
-      truth[size_t(j) * size_t(grid.countU) + size_t(i)] = test::occluded(room.scene, wallPoint(wall, uv.x, uv.y), lamp, wall);
+      truth[size_t(j) * size_t(grid.countU) + size_t(i)] =
+          test::occluded(room.scene, wallPoint(wall, uv.x, uv.y), lamp, wall);
     }
   WallCheck check;
   for (int j = margin; j < grid.countV - margin; ++j)
