@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "pipeline/errors.h"
+#include "techniques/cube_shadow_map.h"
+#include "techniques/pcf.h"
 #include "techniques/planar_shadow.h"
 #include "techniques/shadow_map.h"
 #include "techniques/unshadowed.h"
@@ -59,6 +61,8 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<UnshadowedTechnique>());
     all.push_back(std::make_unique<PlanarShadowTechnique>());
     all.push_back(std::make_unique<ShadowMapTechnique>());
+    all.push_back(std::make_unique<PcfTechnique>());
+    all.push_back(std::make_unique<CubeShadowMapTechnique>());
     return all;
   }();
   return registry;
