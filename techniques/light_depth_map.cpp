@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -60,8 +61,13 @@ int mapSizeParameter(const ParameterSet& parameters, std::string_view technique)
 }
 
 void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items, const LightView& view, int size,
-                         const raster::RenderState& state, bool recordCasters, LightDepthMap& map) {
+                         const raster::RenderState& state, bool recordCasters, LightDepthMap& map,
+                         std::span<const float> peelBehind) {
   raster::Rasterizer& rasterizer = context.rasterizer;
+  const bool peel = !peelBehind.empty();
+  if (peel && peelBehind.size() != size_t(size) * size_t(size)) {
+    throw std::invalid_argument("renderLightDepthMap: the layer to peel behind is not size x size");
+  }
   // Role names keep the two layouts apart in the pool (a depth-only map is
   // a quarter of the memory).
   raster::Framebuffer& target = recordCasters
@@ -91,10 +97,14 @@ void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items
         out.varyings[1] = mesh.texcoords[i].y;
       }
     };
-    if (masked || recordCasters) {
-      call.shaderMayDiscard = masked;
+    if (masked || recordCasters || peel) {
+      call.shaderMayDiscard = masked || peel;
       const float id = float(item.meshId);
-      call.fragmentShader = [&material, texture, masked, id](const raster::FragmentIn& in, raster::FragmentOut& out) {
+      call.fragmentShader = [&material, texture, masked, id, peelBehind, size](const raster::FragmentIn& in,
+                                                                             raster::FragmentOut& out) {
+        // Peeling: the same view rasterizes a surface to the same depth
+        // bits, so the previous layer's own fragments compare equal.
+        if (!peelBehind.empty() && in.depth <= peelBehind[size_t(in.y) * size_t(size) + size_t(in.x)]) return false;
         if (masked) {
           float alpha = material.baseColorFactor.a;
           if (texture) alpha *= texture->sample({in.varyings[0], in.varyings[1]}).a;

@@ -51,9 +51,13 @@ struct LightDepthMap {
 // Renders every opaque and masked item's depth from `view` with `state`
 // (depth test, polygon offset, cull...; single-sided materials cull back
 // faces when the state does not cull), into `map` (memory reused). With
-// recordCasters the pass also writes the mesh id per texel.
+// recordCasters the pass also writes the mesh id per texel. With
+// peelBehind (size x size window depths from the same view, a previous
+// layer's), fragments at or in front of that depth at their texel are
+// discarded: depth peeling, the map then holds the next layer.
 void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items, const LightView& view, int size,
-                         const raster::RenderState& state, bool recordCasters, LightDepthMap& map);
+                         const raster::RenderState& state, bool recordCasters, LightDepthMap& map,
+                         std::span<const float> peelBehind = {});
 
 // A world point in the map: continuous texel coordinates (x right, y down,
 // texel centres at +0.5) and window depth. nullopt when the point lies
