@@ -4,7 +4,10 @@
 #include <cmath>
 
 #include "pipeline/errors.h"
+#include "techniques/dual_depth_shadow_map.h"
+#include "techniques/midpoint_shadow_map.h"
 #include "techniques/planar_shadow.h"
+#include "techniques/second_depth_shadow_map.h"
 #include "techniques/shadow_map.h"
 #include "techniques/unshadowed.h"
 
@@ -59,6 +62,9 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<UnshadowedTechnique>());
     all.push_back(std::make_unique<PlanarShadowTechnique>());
     all.push_back(std::make_unique<ShadowMapTechnique>());
+    all.push_back(std::make_unique<MidpointShadowMapTechnique>());
+    all.push_back(std::make_unique<SecondDepthShadowMapTechnique>());
+    all.push_back(std::make_unique<DualDepthShadowMapTechnique>());
     return all;
   }();
   return registry;
