@@ -7,6 +7,10 @@ add_library(shadowlab_techniques STATIC
   shadow_map.cpp
   pcf.cpp
   cube_shadow_map.cpp
+  depth_layers.cpp
+  midpoint_shadow_map.cpp
+  second_depth_shadow_map.cpp
+  dual_depth_shadow_map.cpp
 )
 target_include_directories(shadowlab_techniques PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadowlab_techniques PUBLIC shadowlab_pipeline shadowlab_raster)

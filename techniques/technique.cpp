@@ -5,8 +5,11 @@
 
 #include "pipeline/errors.h"
 #include "techniques/cube_shadow_map.h"
+#include "techniques/dual_depth_shadow_map.h"
+#include "techniques/midpoint_shadow_map.h"
 #include "techniques/pcf.h"
 #include "techniques/planar_shadow.h"
+#include "techniques/second_depth_shadow_map.h"
 #include "techniques/shadow_map.h"
 #include "techniques/unshadowed.h"
 
@@ -61,6 +64,9 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<UnshadowedTechnique>());
     all.push_back(std::make_unique<PlanarShadowTechnique>());
     all.push_back(std::make_unique<ShadowMapTechnique>());
+    all.push_back(std::make_unique<MidpointShadowMapTechnique>());
+    all.push_back(std::make_unique<SecondDepthShadowMapTechnique>());
+    all.push_back(std::make_unique<DualDepthShadowMapTechnique>());
     all.push_back(std::make_unique<PcfTechnique>());
     all.push_back(std::make_unique<CubeShadowMapTechnique>());
     return all;
