@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "pipeline/blended_pass.h"
-#include "techniques/unshadowed.h"
 
 namespace sl {
 
@@ -33,46 +31,30 @@ DepthLayerSettings depthLayerSettings(const ParameterSet& parameters, std::strin
 
 void renderDepthLayerShadows(RenderContext& context, const FrameRequest& request, const DepthLayerSettings& settings,
                              const LayerThresholdForLight& thresholdForLight, Frame& frame) {
-  raster::Rasterizer& rasterizer = context.rasterizer;
   const Scene& scene = *request.scene;
   const std::vector<DrawItem> items = makeDrawList(scene);
   const int size = settings.size;
-
-  // The camera's G-buffer first: the points to test.
-  const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
-  raster::Framebuffer& gbuffer = context.framebuffers.get("gbuffer", gbufferDesc(request.width, request.height));
-  drawGBuffer(rasterizer, gbuffer, items, clipFromWorld, request.camera.eye);
-  frameFromGBuffer(rasterizer, gbuffer, int(request.lights.size()), frame);
-  const size_t lightCount = request.lights.size();
-  const size_t pixels = size_t(frame.width) * size_t(frame.height);
-  if (request.recordShadowCasters) frame.shadowCaster.assign(pixels * lightCount, -1);
-
-  // Per light: both layers, then the test of every covered pixel (each row
-  // writes only its own pixels: the same bytes for any thread count).
   DepthLayers layers;
-  for (size_t l = 0; l < lightCount; ++l) {
-    const Light& light = request.lights[l];
-    renderDepthLayers(context, items, fitLightView(scene, light, size), size, request.recordShadowCasters, layers);
-    const LayerThreshold threshold = thresholdForLight(layers);
-    const LightView& view = layers.first.view;
-    const int width = frame.width;
-    rasterizer.parallelFor(frame.height, [&](int y) {
-      for (size_t p = size_t(y) * size_t(width), end = p + size_t(width); p < end; ++p) {
-        if (frame.position[p].w <= 0.0f) continue;
-        const glm::vec3 receiver = biasedReceiver(light, view, glm::vec3(frame.position[p]), glm::vec3(frame.normal[p]),
-                                                  settings.constantBiasWorld, settings.normalOffsetTexels);
-        const std::optional<MapPoint> point = toMap(view, size, receiver);
-        if (!point) continue;  // outside the light's frustum: lit
-        // Nearest texel.
-        const int tx = std::min(int(point->x), size - 1), ty = std::min(int(point->y), size - 1);
-        const bool lit = point->depth <= threshold(tx, ty);
-        frame.visibility[p * lightCount + l] = lit ? 1.0f : 0.0f;
-        if (!lit && request.recordShadowCasters) frame.shadowCaster[p * lightCount + l] = layers.first.casterAt(tx, ty);
-      }
-    });
-  }
-  shadeLambert(rasterizer, gbuffer, request.lights, frame);
-  drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
+  LayerThreshold threshold;
+  renderShadowedFrame(
+      context, request, items,
+      [&](const Light& light) -> ReceiverTest {
+        // Both layers of this light, then the test of one receiver: biased,
+        // into the map, nearest texel, against the technique's threshold.
+        renderDepthLayers(context, items, fitLightView(scene, light, size), size, request.recordShadowCasters, layers);
+        threshold = thresholdForLight(layers);
+        return [&](const glm::vec3& pWorld, const glm::vec3& normal) {
+          const LightView& view = layers.first.view;
+          const glm::vec3 receiver =
+              biasedReceiver(light, view, pWorld, normal, settings.constantBiasWorld, settings.normalOffsetTexels);
+          const std::optional<MapPoint> point = toMap(view, size, receiver);
+          if (!point) return ShadowSample{};  // outside the light's frustum: lit
+          const int tx = std::min(int(point->x), size - 1), ty = std::min(int(point->y), size - 1);
+          if (point->depth <= threshold(tx, ty)) return ShadowSample{};
+          return ShadowSample{0.0f, layers.first.casterAt(tx, ty)};
+        };
+      },
+      frame);
 }
 
 }  // namespace sl
