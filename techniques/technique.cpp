@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/errors.h"
+#include "techniques/cascaded_shadow_map.h"
 #include "techniques/planar_shadow.h"
 #include "techniques/shadow_map.h"
 #include "techniques/unshadowed.h"
@@ -59,6 +60,7 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<UnshadowedTechnique>());
     all.push_back(std::make_unique<PlanarShadowTechnique>());
     all.push_back(std::make_unique<ShadowMapTechnique>());
+    all.push_back(std::make_unique<CascadedShadowMapTechnique>());
     return all;
   }();
   return registry;

@@ -16,5 +16,6 @@ Run addBenchCommand(CLI::App& app);
 Run addTruthCommand(CLI::App& app);
 Run addDiffCommand(CLI::App& app);
 Run addSweepCommand(CLI::App& app);
+Run addCascadesCommand(CLI::App& app);
 
 }  // namespace sl::cli

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<sl::cli::Run> commands = {sl::cli::addRenderCommand(app), sl::cli::addTechniquesCommand(app),
                                               sl::cli::addBenchCommand(app), sl::cli::addTruthCommand(app),
-                                              sl::cli::addDiffCommand(app), sl::cli::addSweepCommand(app)};
+                                              sl::cli::addDiffCommand(app), sl::cli::addSweepCommand(app),
+                                              sl::cli::addCascadesCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

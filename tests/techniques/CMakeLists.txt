@@ -1,4 +1,5 @@
 add_executable(test_techniques
+  test_cascaded_shadow_map.cpp
   test_planar_shadow.cpp
   test_shadow_map.cpp
   test_unshadowed.cpp
