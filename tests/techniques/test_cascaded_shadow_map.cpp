@@ -252,11 +252,8 @@ TEST(CascadedShadowMap, StableCascadesIgnoreASubTexelCameraTranslation) {
   stable.push_back("stable=1");
   tight.push_back("stable=0");
   // A fifth of the finest cascade's texel, sideways and forwards.
-  const FrameRequest request = closeRequest(scene);
-  RenderContext context({2, 32});
-  CascadedShadow probe;
-  probe.build(context, makeDrawList(scene), request, request.lights[0], cascadeSettings(csm().parse(stable)), false);
-  const glm::vec3 offset = glm::vec3(0.2f, 0.0f, -0.1f) * probe.map(0).view.texelWorldSize;
+  const float finest = renderCascades(closeRequest(scene), stable).shadow.map(0).view.texelWorldSize;
+  const glm::vec3 offset = glm::vec3(0.2f, 0.0f, -0.1f) * finest;
 
   const TwoCameras fixedGrid = cascadesBeforeAndAfter(scene, csm().parse(stable), offset, 0.0f);
   const TwoCameras following = cascadesBeforeAndAfter(scene, csm().parse(tight), offset, 0.0f);
@@ -271,7 +268,9 @@ TEST(CascadedShadowMap, StableCascadesIgnoreASubTexelCameraTranslation) {
       const float shiftTexels = (a[3][axis] - b[3][axis]) * 0.5f * 512.0f;
       EXPECT_NEAR(shiftTexels, std::round(shiftTexels), 1e-2f) << c;
     }
-    EXPECT_FLOAT_EQ(fixedGrid.before.map(c).view.texelWorldSize, fixedGrid.after.map(c).view.texelWorldSize);
+    EXPECT_EQ(a[2][2], b[2][2]) << c;
+    EXPECT_EQ(a[3][2], b[3][2]) << c;
+    EXPECT_EQ(fixedGrid.before.map(c).view.texelWorldSize, fixedGrid.after.map(c).view.texelWorldSize) << c;
   }
   EXPECT_EQ(pointsChangedPerCascade(fixedGrid), 0);
   EXPECT_GT(pointsChangedPerCascade(following), 0);
@@ -359,10 +358,12 @@ TEST(CascadedShadowMap, FewFalsePixelsOnTheDefaultSceneAndFewerThanOneMap) {
   const report::ClassCounts whole = judgeSun(sunRequest(scene), csm(), {"size=512"});
   const report::ClassCounts close = judgeSun(closeRequest(scene), csm(), {"size=512"});
   const report::ClassCounts closeSingle = judgeSun(closeRequest(scene), shadowMap, {"size=512"});
-  std::printf("false %%: default view %.3f, close view %.3f (one map %.3f)\n", whole.falsePercent(),
-              close.falsePercent(), closeSingle.falsePercent());
-  EXPECT_LT(whole.falsePercent(), 2.0);
-  EXPECT_LT(close.falsePercent(), 2.0);
+  RecordProperty("false_percent_default_view", std::to_string(whole.falsePercent()));
+  RecordProperty("false_percent_close_view", std::to_string(close.falsePercent()));
+  // Measured 0.14 % and 0.05 % (160 x 100, 512-texel cascades); the bounds
+  // leave a margin of about 3 and 5 for changes elsewhere in the pipeline.
+  EXPECT_LT(whole.falsePercent(), 0.4);
+  EXPECT_LT(close.falsePercent(), 0.25);
   EXPECT_LT(close.falseTotal(), closeSingle.falseTotal());
 }
 
