@@ -11,6 +11,9 @@ add_library(shadowlab_techniques STATIC
   midpoint_shadow_map.cpp
   second_depth_shadow_map.cpp
   dual_depth_shadow_map.cpp
+  cascade_splits.cpp
+  cascaded_shadow_map.cpp
+  cascade_measure.cpp
 )
 target_include_directories(shadowlab_techniques PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadowlab_techniques PUBLIC shadowlab_pipeline shadowlab_raster)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/errors.h"
+#include "techniques/cascaded_shadow_map.h"
 #include "techniques/cube_shadow_map.h"
 #include "techniques/dual_depth_shadow_map.h"
 #include "techniques/midpoint_shadow_map.h"
@@ -69,6 +70,7 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<DualDepthShadowMapTechnique>());
     all.push_back(std::make_unique<PcfTechnique>());
     all.push_back(std::make_unique<CubeShadowMapTechnique>());
+    all.push_back(std::make_unique<CascadedShadowMapTechnique>());
     return all;
   }();
   return registry;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang, ASan and UBSan in build-fuzz/ and
-# runs each for SECONDS (default 60), seeded with the shared scenes and the
-# glTF-Validator corpus. A crash leaves its input in build-fuzz/ and fails.
+# runs each for SECONDS (default 60), seeded with tests/fuzz/seeds, the shared
+# scenes and the glTF-Validator corpus. A crash leaves its input in build-fuzz/ and fails.
 #   usage: tools/fuzz.sh [SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +17,8 @@ cmake --build build-fuzz -j"$jobs" --target fuzz_gltf fuzz_raster
 # Seeds: the first byte chooses the parser (odd: .glb, even: .gltf).
 corpus=build-fuzz/corpus
 mkdir -p "$corpus/gltf" "$corpus/raster"
+cp tests/fuzz/seeds/gltf/* "$corpus/gltf/"
+cp tests/fuzz/seeds/raster/* "$corpus/raster/"
 if [[ -d $shared ]]; then
   n=0
   while IFS= read -r -d '' f; do
