@@ -5,6 +5,7 @@ add_library(shadowlab_techniques STATIC
   planar_shadow.cpp
   light_depth_map.cpp
   shadow_map.cpp
+  raytraced_shadow.cpp
 )
 target_include_directories(shadowlab_techniques PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(shadowlab_techniques PUBLIC shadowlab_pipeline shadowlab_raster)
+target_link_libraries(shadowlab_techniques PUBLIC shadowlab_pipeline shadowlab_raster shadowlab_truth)

@@ -5,6 +5,7 @@
 
 #include "pipeline/errors.h"
 #include "techniques/planar_shadow.h"
+#include "techniques/raytraced_shadow.h"
 #include "techniques/shadow_map.h"
 #include "techniques/unshadowed.h"
 
@@ -59,6 +60,7 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<UnshadowedTechnique>());
     all.push_back(std::make_unique<PlanarShadowTechnique>());
     all.push_back(std::make_unique<ShadowMapTechnique>());
+    all.push_back(std::make_unique<RaytracedShadowTechnique>());
     return all;
   }();
   return registry;

@@ -1,7 +1,9 @@
 add_executable(test_techniques
   test_planar_shadow.cpp
+  test_raytraced_shadow.cpp
   test_shadow_map.cpp
   test_unshadowed.cpp
 )
 target_link_libraries(test_techniques PRIVATE shadowlab_techniques shadowlab_truth shadowlab_report GTest::gtest_main)
+target_compile_definitions(test_techniques PRIVATE SHADOWLAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 gtest_discover_tests(test_techniques DISCOVERY_TIMEOUT 60)
