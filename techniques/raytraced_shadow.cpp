@@ -14,10 +14,7 @@ void RaytracedShadowTechnique::render(RenderContext& context, const FrameRequest
   const std::vector<DrawItem> items = makeDrawList(scene);
 
   // Pass 1: the camera's G-buffer, the points the rays leave from.
-  const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
-  raster::Framebuffer& gbuffer = context.framebuffers.get("gbuffer", gbufferDesc(request.width, request.height));
-  drawGBuffer(rasterizer, gbuffer, items, clipFromWorld, request.camera.eye);
-  frameFromGBuffer(rasterizer, gbuffer, int(request.lights.size()), frame);
+  raster::Framebuffer& gbuffer = drawCameraGBuffer(context, request, items, frame);
 
   // Pass 2: the truth's hard-shadow rays from those very points. No
   // crossings, no area samples: only the ray to each light's centre. The
@@ -35,7 +32,8 @@ void RaytracedShadowTechnique::render(RenderContext& context, const FrameRequest
 
   // Pass 3: shading.
   shadeLambert(rasterizer, gbuffer, request.lights, frame);
-  drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
+  drawBlendedSurfaces(context, items, cameraClipFromWorld(request), request.camera.eye, request.lights, gbuffer,
+                      frame);
 }
 
 }  // namespace sl

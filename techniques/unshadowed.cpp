@@ -10,18 +10,23 @@ glm::mat4 cameraClipFromWorld(const FrameRequest& request) {
   return request.camera.clipFromView(aspect) * request.camera.viewFromWorld();
 }
 
+raster::Framebuffer& drawCameraGBuffer(RenderContext& context, const FrameRequest& request,
+                                       std::span<const DrawItem> items, Frame& frame) {
+  raster::Framebuffer& gbuffer = context.framebuffers.get("gbuffer", gbufferDesc(request.width, request.height));
+  drawGBuffer(context.rasterizer, gbuffer, items, cameraClipFromWorld(request), request.camera.eye);
+  frameFromGBuffer(context.rasterizer, gbuffer, int(request.lights.size()), frame);
+  return gbuffer;
+}
+
 void UnshadowedTechnique::render(RenderContext& context, const FrameRequest& request, const ParameterSet&,
                                  Frame& frame) const {
-  raster::Rasterizer& rasterizer = context.rasterizer;
   // Pass 1: G-buffer from the camera.
   const std::vector<DrawItem> items = makeDrawList(*request.scene);
-  raster::Framebuffer& gbuffer = context.framebuffers.get("gbuffer", gbufferDesc(request.width, request.height));
-  const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
-  drawGBuffer(rasterizer, gbuffer, items, clipFromWorld, request.camera.eye);
+  raster::Framebuffer& gbuffer = drawCameraGBuffer(context, request, items, frame);
   // Pass 2: shading, every light visible.
-  frameFromGBuffer(rasterizer, gbuffer, int(request.lights.size()), frame);
-  shadeLambert(rasterizer, gbuffer, request.lights, frame);
-  drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
+  shadeLambert(context.rasterizer, gbuffer, request.lights, frame);
+  drawBlendedSurfaces(context, items, cameraClipFromWorld(request), request.camera.eye, request.lights, gbuffer,
+                      frame);
 }
 
 }  // namespace sl

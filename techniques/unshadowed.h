@@ -5,6 +5,9 @@
 // against: its diff report shows every shadowed pixel as a false light.
 #pragma once
 
+#include <span>
+
+#include "pipeline/passes.h"
 #include "techniques/technique.h"
 
 namespace sl {
@@ -20,5 +23,11 @@ class UnshadowedTechnique : public Technique {
 
 // The camera's clip-from-world matrix for a request's image size.
 glm::mat4 cameraClipFromWorld(const FrameRequest& request);
+
+// The camera pass deferred techniques start with: the G-buffer of `items`
+// into the context's "gbuffer" framebuffer, and `frame` made from it (every
+// light visible, no casters). Returns the G-buffer for the shading passes.
+raster::Framebuffer& drawCameraGBuffer(RenderContext& context, const FrameRequest& request,
+                                       std::span<const DrawItem> items, Frame& frame);
 
 }  // namespace sl

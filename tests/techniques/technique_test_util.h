@@ -3,7 +3,13 @@
 #pragma once
 
 #include <cmath>
+#include <cstring>
 #include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include <glm/glm.hpp>
 
@@ -21,6 +27,20 @@ inline FrameRequest smallRequest(const Scene& scene, int width = 96, int height 
   request.width = width;
   request.height = height;
   return request;
+}
+
+// Renders technique `name` with one worker and with three (other tiles):
+// the same visibility and the same color bytes.
+inline void expectSameForAnyThreadCount(const Scene& scene, std::string_view name,
+                                        const std::vector<std::string>& sets = {}) {
+  const Technique* technique = findTechnique(name);
+  ASSERT_NE(technique, nullptr) << name;
+  const FrameRequest request = smallRequest(scene, 120, 80);
+  RenderContext one({1, 64}), three({3, 16});
+  const Frame a = technique->render(one, request, technique->parse(sets));
+  const Frame b = technique->render(three, request, technique->parse(sets));
+  EXPECT_EQ(a.visibility, b.visibility) << name;
+  EXPECT_EQ(0, std::memcmp(a.color.data(), b.color.data(), a.color.size() * sizeof(glm::vec4))) << name;
 }
 
 // Moller-Trumbore, in double: distance along the ray, if it hits (t > 0).

@@ -2,8 +2,6 @@
 // every light on the default scene and on every shared scene (the technique
 // casts the truth's own rays, so this checks that the classification agrees
 // with itself, scene by scene), its casters, determinism.
-#include <algorithm>
-#include <cstring>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -13,6 +11,7 @@
 #include "pipeline/scene_defaults.h"
 #include "pipeline/truth/ground_truth.h"
 #include "technique_test_util.h"
+#include "tests/shared_scene_files.h"
 
 namespace sl {
 namespace {
@@ -76,32 +75,12 @@ TEST(RaytracedShadow, ShadowsAndTheirCasters) {
 TEST(RaytracedShadow, IdenticalForEveryThreadCount) {
   Scene scene = makeDefaultScene();
   addDefaultViewAndLights(scene);
-  const Technique* technique = findTechnique("raytraced-shadow");
-  const FrameRequest request = test::smallRequest(scene, 120, 80);
-  RenderContext one({1, 64}), three({3, 16});
-  const Frame a = technique->render(one, request, technique->parse());
-  const Frame b = technique->render(three, request, technique->parse());
-  EXPECT_EQ(a.visibility, b.visibility);
-  EXPECT_EQ(0, std::memcmp(a.color.data(), b.color.data(), a.color.size() * sizeof(glm::vec4)));
+  test::expectSameForAnyThreadCount(scene, "raytraced-shadow");
 }
 
 // ---- Every shared scene ------------------------------------------------------
 
 const std::filesystem::path kScenes = std::filesystem::path(SHADOWLAB_SHARED_DIR) / "scenes";
-
-std::vector<std::filesystem::path> sceneFiles() {
-  std::vector<std::filesystem::path> files;
-  if (!std::filesystem::is_directory(kScenes)) return files;
-  for (const auto& folder : std::filesystem::directory_iterator(kScenes)) {
-    if (!folder.is_directory()) continue;
-    for (const auto& entry : std::filesystem::directory_iterator(folder.path())) {
-      const auto ext = entry.path().extension();
-      if (ext == ".glb" || ext == ".gltf") files.push_back(entry.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
 
 class RaytracedShadowScenes : public testing::TestWithParam<std::filesystem::path> {};
 
@@ -111,13 +90,8 @@ TEST_P(RaytracedShadowScenes, NoFalsePixelForAnyLight) {
   expectNoFalsePixel(scene, 64, 48);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shared, RaytracedShadowScenes, testing::ValuesIn(sceneFiles()),
-                         [](const testing::TestParamInfo<std::filesystem::path>& info) {
-                           std::string name = info.param.stem().string();
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Shared, RaytracedShadowScenes, testing::ValuesIn(test::sharedSceneFiles(kScenes)),
+                         test::sceneTestName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(RaytracedShadowScenes);
 
 }  // namespace

@@ -9,25 +9,12 @@
 #include "pipeline/scene_defaults.h"
 #include "techniques/planar_shadow.h"
 #include "techniques/technique.h"
+#include "tests/shared_scene_files.h"
 
 namespace sl {
 namespace {
 
 const std::filesystem::path kScenes = std::filesystem::path(SHADOWLAB_SHARED_DIR) / "scenes";
-
-std::vector<std::filesystem::path> sceneFiles() {
-  std::vector<std::filesystem::path> files;
-  if (!std::filesystem::is_directory(kScenes)) return files;
-  for (const auto& folder : std::filesystem::directory_iterator(kScenes)) {
-    if (!folder.is_directory()) continue;
-    for (const auto& entry : std::filesystem::directory_iterator(folder.path())) {
-      const auto ext = entry.path().extension();
-      if (ext == ".glb" || ext == ".gltf") files.push_back(entry.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
 
 class SceneRender : public testing::TestWithParam<std::filesystem::path> {};
 
@@ -65,13 +52,7 @@ TEST_P(SceneRender, BothTechniquesDrawTheScene) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Shared, SceneRender, testing::ValuesIn(sceneFiles()),
-                         [](const testing::TestParamInfo<std::filesystem::path>& info) {
-                           std::string name = info.param.stem().string();
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Shared, SceneRender, testing::ValuesIn(test::sharedSceneFiles(kScenes)), test::sceneTestName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SceneRender);
 
 }  // namespace
