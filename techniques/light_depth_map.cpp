@@ -1,7 +1,9 @@
 #include "techniques/light_depth_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -16,6 +18,106 @@ glm::vec3 anyPerpendicular(const glm::vec3& v) {
   return std::abs(v.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
 }
 
+// A directional light's view space: looking along its direction at the
+// scene's centre from outside the bounding sphere (eye 2 radii back).
+glm::mat4 directionalViewFromWorld(const Light& light, const glm::vec3& centre, float radius) {
+  const glm::vec3 eye = centre - light.direction * (2.0f * radius);
+  return glm::lookAtRH(eye, centre, anyPerpendicular(light.direction));
+}
+
+// ---- Convex hexahedra (the view frustum, the scene's box) --------------------
+
+// Corner i sits on the + side of its own x, y, z when bit 0, 1, 2 of i is set.
+using Hexahedron = std::array<glm::vec3, 8>;
+
+// inside: dot(normal, p) + offset >= 0.
+struct Plane {
+  glm::vec3 normal{0.0f};
+  float offset = 0.0f;
+  float distance(const glm::vec3& p) const { return glm::dot(normal, p) + offset; }
+};
+
+Hexahedron boxCorners(const glm::vec3& lo, const glm::vec3& hi) {
+  Hexahedron corners;
+  for (int i = 0; i < 8; ++i)
+    corners[size_t(i)] = glm::vec3((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
+  return corners;
+}
+
+// The camera's frustum from depth nearDepth to farDepth (view space -z).
+Hexahedron frustumCorners(const Camera& camera, float aspect, float nearDepth, float farDepth) {
+  const glm::mat4 worldFromView = glm::inverse(camera.viewFromWorld());
+  const float tanHalfFov = std::tan(0.5f * glm::radians(camera.fovYDegrees));
+  Hexahedron corners;
+  for (int i = 0; i < 8; ++i) {
+    const float depth = (i & 4) ? farDepth : nearDepth;
+    const glm::vec3 pView(((i & 1) ? 1.0f : -1.0f) * depth * tanHalfFov * aspect,
+                          ((i & 2) ? 1.0f : -1.0f) * depth * tanHalfFov, -depth);
+    corners[size_t(i)] = glm::vec3(worldFromView * glm::vec4(pView, 1.0f));
+  }
+  return corners;
+}
+
+// The six face planes, facing inwards (towards the corners' centroid).
+std::array<Plane, 6> insidePlanes(const Hexahedron& corners) {
+  glm::vec3 centroid(0.0f);
+  for (const glm::vec3& c : corners) centroid += c / 8.0f;
+  std::array<Plane, 6> planes;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      // Three corners of the face where bit `axis` equals `side`.
+      const int a = side << axis, b = a | (1 << ((axis + 1) % 3)), c = a | (1 << ((axis + 2) % 3));
+      const glm::vec3 pa = corners[size_t(a)];
+      glm::vec3 normal = glm::normalize(glm::cross(corners[size_t(b)] - pa, corners[size_t(c)] - pa));
+      if (glm::dot(normal, centroid - pa) < 0.0f) normal = -normal;
+      planes[size_t(2 * axis + side)] = {normal, -glm::dot(normal, pa)};
+    }
+  }
+  return planes;
+}
+
+// Appends the ends of the part of each edge of `solid` inside `clipper`
+// (planes with `tolerance` world units of slack).
+void addClippedEdges(const Hexahedron& solid, const std::array<Plane, 6>& clipper, float tolerance,
+                     std::vector<glm::vec3>& points) {
+  for (int i = 0; i < 8; ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (i & (1 << axis)) continue;  // each edge once, from its - end
+      const glm::vec3 p0 = solid[size_t(i)], p1 = solid[size_t(i | (1 << axis))];
+      float t0 = 0.0f, t1 = 1.0f;
+      for (const Plane& plane : clipper) {
+        const float d0 = plane.distance(p0) + tolerance, d1 = plane.distance(p1) + tolerance;
+        if (d0 < 0.0f && d1 < 0.0f) t1 = -1.0f;
+        else if (d0 < 0.0f) t0 = std::max(t0, d0 / (d0 - d1));
+        else if (d1 < 0.0f) t1 = std::min(t1, d0 / (d0 - d1));
+      }
+      if (t0 > t1) continue;
+      points.push_back(p0 + t0 * (p1 - p0));
+      points.push_back(p0 + t1 * (p1 - p0));
+    }
+  }
+}
+
+// The corners of the intersection of two convex hexahedra: every vertex of
+// it is an end of a clipped edge of one of them (a corner inside the other,
+// or where an edge of one crosses a face of the other).
+std::vector<glm::vec3> intersectionCorners(const Hexahedron& a, const Hexahedron& b, float tolerance) {
+  std::vector<glm::vec3> points;
+  addClippedEdges(a, insidePlanes(b), tolerance, points);
+  addClippedEdges(b, insidePlanes(a), tolerance, points);
+  return points;
+}
+
+// Window coordinates of a clip-space point (conventions.h: row 0 at the top).
+MapPoint windowPoint(const glm::vec4& clip, int size) {
+  const glm::vec3 ndc = glm::vec3(clip) / clip.w;
+  MapPoint point;
+  point.x = (ndc.x * 0.5f + 0.5f) * float(size);
+  point.y = (0.5f - ndc.y * 0.5f) * float(size);
+  point.depth = ndc.z * 0.5f + 0.5f;
+  return point;
+}
+
 }  // namespace
 
 LightView fitLightView(const Scene& scene, const Light& light, int mapSize) {
@@ -25,8 +127,7 @@ LightView fitLightView(const Scene& scene, const Light& light, int mapSize) {
   if (light.type == Light::Type::Directional) {
     // Looking along the light's direction at the centre, from outside the
     // bounding sphere; an orthographic box holding it.
-    const glm::vec3 eye = centre - light.direction * (2.0f * radius);
-    const glm::mat4 viewFromWorld = glm::lookAtRH(eye, centre, anyPerpendicular(light.direction));
+    const glm::mat4 viewFromWorld = directionalViewFromWorld(light, centre, radius);
     const glm::mat4 clipFromView = glm::orthoRH_NO(-radius, radius, -radius, radius, radius * 0.5f, radius * 3.5f);
     view.clipFromWorld = clipFromView * viewFromWorld;
     view.texelWorldSize = 2.0f * radius / float(mapSize);
@@ -47,6 +148,49 @@ LightView fitLightView(const Scene& scene, const Light& light, int mapSize) {
   const glm::mat4 clipFromView = glm::perspectiveRH_NO(2.0f * halfAngle, 1.0f, nearPlane, farPlane);
   view.clipFromWorld = clipFromView * viewFromWorld;
   view.texelWorldSize = 2.0f * distance * std::tan(halfAngle) / float(mapSize);
+  return view;
+}
+
+LightView fitLightViewToCamera(const Scene& scene, const Light& light, const Camera& camera, float aspect,
+                               int mapSize) {
+  if (light.type != Light::Type::Directional) return fitLightView(scene, light, mapSize);
+  const glm::vec3 centre = 0.5f * (scene.boundsMin + scene.boundsMax);
+  const float radius = std::max(0.5f * glm::length(scene.boundsMax - scene.boundsMin), 1e-4f);
+
+  // The view frustum over the depths where the scene's box can be (an
+  // infinite far plane ends there too).
+  const glm::mat4 cameraViewFromWorld = camera.viewFromWorld();
+  const Hexahedron sceneBox = boxCorners(scene.boundsMin, scene.boundsMax);
+  float farthest = 0.0f;
+  for (const glm::vec3& corner : sceneBox)
+    farthest = std::max(farthest, -(cameraViewFromWorld * glm::vec4(corner, 1.0f)).z);
+  const float farDepth = std::min(camera.farPlane, farthest);
+  if (!(farDepth > camera.nearPlane)) return fitLightView(scene, light, mapSize);  // the scene is behind
+
+  // What the camera sees of the scene's box, in the light's view space.
+  const float tolerance = radius * 1e-5f;
+  const std::vector<glm::vec3> seen =
+      intersectionCorners(frustumCorners(camera, aspect, camera.nearPlane, farDepth), sceneBox, tolerance);
+  if (seen.empty()) return fitLightView(scene, light, mapSize);
+  const glm::mat4 viewFromWorld = directionalViewFromWorld(light, centre, radius);
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+  for (const glm::vec3& p : seen) {
+    const glm::vec3 pView(viewFromWorld * glm::vec4(p, 1.0f));
+    lo = glm::min(lo, pView);
+    hi = glm::max(hi, pView);
+  }
+  // Towards the light (view +z) as far as the scene's box goes: every caster.
+  for (const glm::vec3& corner : sceneBox) hi.z = std::max(hi.z, (viewFromWorld * glm::vec4(corner, 1.0f)).z);
+
+  // A margin of a thousandth of the extent (at least the tolerance) keeps
+  // receivers on the box's sides inside the map despite rounding.
+  const float extent = std::max({hi.x - lo.x, hi.y - lo.y, 2.0f * tolerance});
+  const glm::vec3 margin(std::max(1e-3f * extent, tolerance));
+  lo -= margin;
+  hi += margin;
+  LightView view;
+  view.clipFromWorld = glm::orthoRH_NO(lo.x, hi.x, lo.y, hi.y, -hi.z, -lo.z) * viewFromWorld;
+  view.texelWorldSize = std::max(hi.x - lo.x, hi.y - lo.y) / float(mapSize);
   return view;
 }
 
@@ -125,12 +269,37 @@ std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& 
   if (!(clip.w > 0.0f)) return std::nullopt;  // behind a perspective light
   const glm::vec3 ndc = glm::vec3(clip) / clip.w;
   if (!(std::abs(ndc.x) <= 1.0f && std::abs(ndc.y) <= 1.0f && ndc.z <= 1.0f)) return std::nullopt;
-  // Window coordinates of the light pass (conventions.h: row 0 at the top).
-  MapPoint point;
-  point.x = (ndc.x * 0.5f + 0.5f) * float(size);
-  point.y = (0.5f - ndc.y * 0.5f) * float(size);
-  point.depth = ndc.z * 0.5f + 0.5f;
-  return point;
+  return windowPoint(clip, size);
+}
+
+std::optional<glm::vec2> receiverPlaneDepthGradient(const LightView& view, int size, const glm::vec3& pWorld,
+                                                    const glm::vec3& normal) {
+  // Two tangents of the plane, about a texel long (the plane maps to a plane
+  // at any step); doubles keep the differences clean of rounding.
+  const glm::dvec3 n = glm::normalize(glm::dvec3(normal));
+  const glm::dvec3 tangentU = glm::normalize(glm::cross(n, glm::dvec3(anyPerpendicular(normal))));
+  const glm::dvec3 tangentV = glm::cross(n, tangentU);
+  const double step = std::max(double(view.texelWorldSize), 1e-6);
+  const glm::dmat4 clipFromWorld(view.clipFromWorld);
+  // Map texels (x right, y down) and window depth, up to a constant offset.
+  auto toTexels = [&](const glm::dvec3& p) -> std::optional<glm::dvec3> {
+    const glm::dvec4 clip = clipFromWorld * glm::dvec4(p, 1.0);
+    if (!(clip.w > 0.0)) return std::nullopt;
+    return glm::dvec3(0.5 * double(size) * clip.x / clip.w, -0.5 * double(size) * clip.y / clip.w, 0.5 * clip.z / clip.w);
+  };
+  const glm::dvec3 p(pWorld);
+  const auto origin = toTexels(p), alongU = toTexels(p + step * tangentU), alongV = toTexels(p + step * tangentV);
+  if (!origin || !alongU || !alongV) return std::nullopt;
+
+  // Solve the 2x2 system (du, dv) -> d(depth) for the gradient over x, y.
+  const glm::dvec3 du = *alongU - *origin, dv = *alongV - *origin;
+  const double det = du.x * dv.y - dv.x * du.y;
+  const double scale = glm::length(glm::dvec2(du)) * glm::length(glm::dvec2(dv));
+  // det / scale is the sine of the angle between the two tangents' images
+  // in the map, 0 when the light sees the plane edge-on (both fall on one
+  // line); below 1e-5 the gradient is beyond what float depths extrapolate.
+  if (!(std::abs(det) > 1e-5 * scale)) return std::nullopt;
+  return glm::vec2(float((du.z * dv.y - dv.z * du.y) / det), float((du.x * dv.z - dv.x * du.z) / det));
 }
 
 glm::vec3 biasedReceiver(const Light& light, const LightView& view, const glm::vec3& pWorld, const glm::vec3& normal,

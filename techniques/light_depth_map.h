@@ -31,6 +31,20 @@ struct LightView {
 // point lights (a frustum from the light holding the bounding sphere).
 LightView fitLightView(const Scene& scene, const Light& light, int mapSize);
 
+// A view that spends the map on what the camera sees ("fit to the view
+// frustum" with near/far planes from the scene's bounds: Microsoft, "Common
+// Techniques to Improve Shadow Depth Maps", 2012). Directional lights: the orthographic box, in
+// the same light orientation as fitLightView, whose sides hold the camera's
+// view frustum clipped to the scene's bounds (the exact convex intersection;
+// an infinite far plane ends at the bounds), and whose near plane is pulled
+// towards the light to the scene's bounds, so every caster of a visible
+// receiver is in the map. Point and spot lights: fitLightView (their frustum
+// already starts at the light; fitting it to the view is not done here).
+// Falls back to fitLightView when the view holds nothing of the bounds.
+// `aspect` is the camera image's width / height.
+LightView fitLightViewToCamera(const Scene& scene, const Light& light, const Camera& camera, float aspect,
+                               int mapSize);
+
 // The map side from the technique's `size` parameter: a whole number of
 // texels in [16, 16384], else InputError naming the technique.
 int mapSizeParameter(const ParameterSet& parameters, std::string_view technique);
@@ -64,6 +78,16 @@ struct MapPoint {
   float depth = 0.0f;
 };
 std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& pWorld);
+
+// Receiver-plane depth bias (Isidoro 2006, "Shadow Mapping: GPU-based Tips
+// and Techniques", GDC): the gradient of the map's window depth along the
+// receiver's own plane (through pWorld, face normal `normal`), per texel of
+// x and y: receiver depth at texel (x', y') = depth + dot(gradient, (x', y')
+// - (x, y)). Exact for planes, for orthographic and perspective lights
+// alike (a projective map keeps planes planar). nullopt when the light sees
+// the plane edge-on (or the point is at or behind a perspective light).
+std::optional<glm::vec2> receiverPlaneDepthGradient(const LightView& view, int size, const glm::vec3& pWorld,
+                                                    const glm::vec3& normal);
 
 // The receiver moved by the normal offset (texels of the map, along the
 // surface's face normal) and the constant bias (world units towards the

@@ -1,7 +1,6 @@
 // shadow-map against the Embree truth on the default scene: the classic
 // curves (acne falls and peter-panning rises with bias), the light frustum
 // holding the scene, determinism.
-#include <cstring>
 
 #include <gtest/gtest.h>
 
@@ -83,13 +82,8 @@ TEST(ShadowMap, LightFrustumHoldsTheWholeScene) {
 TEST(ShadowMap, IdenticalForEveryThreadCount) {
   Scene scene = makeDefaultScene();
   addDefaultViewAndLights(scene);
-  const Technique* technique = findTechnique("shadow-map");
-  const FrameRequest request = test::smallRequest(scene, 120, 80);
-  RenderContext one({1, 64}), three({3, 16});
-  const Frame a = technique->render(one, request, technique->parse({"size=512"}));
-  const Frame b = technique->render(three, request, technique->parse({"size=512"}));
-  EXPECT_EQ(a.visibility, b.visibility);
-  EXPECT_EQ(0, std::memcmp(a.color.data(), b.color.data(), a.color.size() * sizeof(glm::vec4)));
+  test::expectSameForAnyThreadCount(scene, "shadow-map", {"size=512"});
+  test::expectSameForAnyThreadCount(scene, "shadow-map", {"size=512", "receiver_plane=1", "fit=camera"});
 }
 
 TEST(ShadowMap, RefusesAnImpossibleSize) {
