@@ -21,7 +21,7 @@ std::vector<TechniqueParameter> ShadowMapTechnique::parameters() const {
       {"normal_offset", "0", "texels", "the receiver moves this many map texels along its normal"},
       {"receiver_plane", "0", "0 or 1",
        "1: receiver-plane depth bias, the receiver's depth extrapolated along its plane to the texel centre"},
-      {"plane_epsilon", "0.00001", "window depth (the map's [0, 1])",
+      {"plane_epsilon", "0.0001", "window depth (the map's [0, 1])",
        "receiver_plane=1 only: the extrapolated depth moves this much towards the light"},
       {"fit", "scene", "scene or camera",
        "light frustum: the whole scene, or (directional lights) what the camera sees of it"},

@@ -29,7 +29,10 @@
 //   normal_offset   texels: the point moves this many map texels along its normal (default 0)
 //   receiver_plane  0 or 1: receiver-plane depth bias off or on (default 0)
 //   plane_epsilon   window depth (the map's [0, 1]): with receiver_plane=1, the
-//                   extrapolated depth moves this much towards the light (default 1e-5)
+//                   extrapolated depth moves this much towards the light (default 1e-4:
+//                   the rasterizer's depth of a plane, from vertices snapped to
+//                   1/256 texel, and the extrapolated one differ by rounding; at 0
+//                   acne returns, 27 % of zdm2's pixels)
 //   fit             scene or camera: the light frustum's fitting (default scene)
 // Expected artifacts: acne with too little bias, peter-panning (light leaking
 // at contact) with too much, aliasing along shadow edges; false light
