@@ -14,6 +14,7 @@ add_library(shadowlab_techniques STATIC
   cascade_splits.cpp
   cascaded_shadow_map.cpp
   cascade_measure.cpp
+  raytraced_shadow.cpp
 )
 target_include_directories(shadowlab_techniques PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(shadowlab_techniques PUBLIC shadowlab_pipeline shadowlab_raster)
+target_link_libraries(shadowlab_techniques PUBLIC shadowlab_pipeline shadowlab_raster shadowlab_truth)

@@ -274,40 +274,27 @@ void tintByCascade(raster::Rasterizer& rasterizer, const CascadeCamera& camera, 
 
 void CascadedShadowMapTechnique::render(RenderContext& context, const FrameRequest& request,
                                         const ParameterSet& parameters, Frame& frame) const {
-  raster::Rasterizer& rasterizer = context.rasterizer;
   const CascadeSettings settings = cascadeSettings(parameters);
   const std::vector<DrawItem> items = makeDrawList(*request.scene);
-
-  // The camera's G-buffer first: the points to test.
-  const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
-  raster::Framebuffer& gbuffer = context.framebuffers.get("gbuffer", gbufferDesc(request.width, request.height));
-  drawGBuffer(rasterizer, gbuffer, items, clipFromWorld, request.camera.eye);
-  frameFromGBuffer(rasterizer, gbuffer, int(request.lights.size()), frame);
-  const size_t lightCount = request.lights.size();
-  const size_t pixels = size_t(frame.width) * size_t(frame.height);
-  if (request.recordShadowCasters) frame.shadowCaster.assign(pixels * lightCount, -1);
 
   // Per light: the cascades, then every covered pixel's visibility.
   CascadedShadow shadow;
   std::optional<std::vector<float>> tintSplits;  // show_cascades: the first directional light's
-  for (size_t l = 0; l < lightCount; ++l) {
-    shadow.build(context, items, request, request.lights[l], settings, request.recordShadowCasters);
-    const int width = frame.width;
-    rasterizer.parallelFor(frame.height, [&](int y) {
-      for (size_t p = size_t(y) * size_t(width), end = p + size_t(width); p < end; ++p) {
-        if (frame.position[p].w <= 0.0f) continue;
-        int32_t* caster = request.recordShadowCasters ? &frame.shadowCaster[p * lightCount + l] : nullptr;
-        frame.visibility[p * lightCount + l] =
-            shadow.visibility(glm::vec3(frame.position[p]), glm::vec3(frame.normal[p]), caster);
-      }
-    });
-    if (settings.showCascades && !tintSplits && request.lights[l].type == Light::Type::Directional) {
-      tintSplits.emplace(shadow.splits().begin(), shadow.splits().end());
-    }
-  }
-  shadeLambert(rasterizer, gbuffer, request.lights, frame);
-  drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
-  if (tintSplits) tintByCascade(rasterizer, cascadeCamera(request), *tintSplits, settings.blend, frame);
+  renderShadowedFrame(
+      context, request, items,
+      [&](const Light& light) -> ReceiverTest {
+        shadow.build(context, items, request, light, settings, request.recordShadowCasters);
+        if (settings.showCascades && !tintSplits && light.type == Light::Type::Directional) {
+          tintSplits.emplace(shadow.splits().begin(), shadow.splits().end());
+        }
+        return [&](const glm::vec3& pWorld, const glm::vec3& normal) {
+          ShadowSample sample;
+          sample.visibility = shadow.visibility(pWorld, normal, &sample.caster);
+          return sample;
+        };
+      },
+      frame);
+  if (tintSplits) tintByCascade(context.rasterizer, cascadeCamera(request), *tintSplits, settings.blend, frame);
 }
 
 }  // namespace sl

@@ -10,6 +10,7 @@
 #include "techniques/midpoint_shadow_map.h"
 #include "techniques/pcf.h"
 #include "techniques/planar_shadow.h"
+#include "techniques/raytraced_shadow.h"
 #include "techniques/second_depth_shadow_map.h"
 #include "techniques/shadow_map.h"
 #include "techniques/unshadowed.h"
@@ -71,6 +72,7 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<PcfTechnique>());
     all.push_back(std::make_unique<CubeShadowMapTechnique>());
     all.push_back(std::make_unique<CascadedShadowMapTechnique>());
+    all.push_back(std::make_unique<RaytracedShadowTechnique>());
     return all;
   }();
   return registry;

@@ -54,7 +54,9 @@ TEST_F(HostileCorpus, MalformedFilesAreRefusedWithOneLineNamingTheProblem) {
       EXPECT_NE(message.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << message;
       EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
     }
-    if (!c.canary.empty()) EXPECT_FALSE(fs::exists(dir_->path() / c.canary)) << "a URI was expanded by a shell";
+    if (!c.canary.empty()) {
+      EXPECT_FALSE(fs::exists(dir_->path() / c.canary)) << "a URI was expanded by a shell";
+    }
   }
 }
 
