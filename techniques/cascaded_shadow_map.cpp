@@ -119,6 +119,11 @@ float sceneMaxDistance(const Scene& scene, const glm::vec3& eyeWorld, float near
   // splits (and with them every cascade's size) as they were.
   const float step = std::max(glm::length(scene.boundsMax - scene.boundsMin), 1e-3f) / kMaxDistanceSteps;
   const float rounded = std::ceil(farthest / step) * step;
+  // Bounds beyond the float range (a hostile scene) give no finite distance:
+  // then the far plane, or a million near planes for an infinite far plane.
+  if (!std::isfinite(rounded)) {
+    return std::isfinite(farPlane) ? std::max(farPlane, nearPlane * 2.0f) : nearPlane * 1e6f;
+  }
   // A scene behind the camera still needs a non-empty range.
   return std::clamp(rounded, nearPlane * 2.0f, std::max(farPlane, nearPlane * 2.0f));
 }

@@ -91,7 +91,11 @@ TEST_F(HostileCorpus, HostileGeometryRendersFiniteWithEveryTechniqueAndTheTruth)
       SCOPED_TRACE(c.name + " / " + std::string(technique->name()));
       Scene scene = loadGltf(path(c));
       addDefaultViewAndLights(scene);
-      const ParameterSet parameters = technique->parse({});
+      // Small maps: the hostile part is the geometry, not the resolution.
+      bool hasSize = false;
+      for (const TechniqueParameter& p : technique->parameters()) hasSize |= p.name == "size";
+      const ParameterSet parameters = technique->parse(hasSize ? std::vector<std::string>{"size=256"}
+                                                               : std::vector<std::string>{});
       technique->prepareScene(scene, parameters);
       FrameRequest request = test::smallRequest(scene, 48, 32);
       request.recordShadowCasters = true;
