@@ -73,7 +73,8 @@ std::array<Plane, 6> insidePlanes(const Hexahedron& corners) {
       const glm::vec3 pa = corners[size_t(a)];
       glm::vec3 normal = glm::normalize(glm::cross(corners[size_t(b)] - pa, corners[size_t(c)] - pa));
       if (glm::dot(normal, centroid - pa) < 0.0f) normal = -normal;
-      planes[size_t(2 * axis + side)] = {normal, -glm::dot(normal, pa)};
+      const int plane = 2 * axis + side;
+      planes[size_t(plane)] = {normal, -glm::dot(normal, pa)};
     }
   }
   return planes;
