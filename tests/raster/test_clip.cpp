@@ -15,6 +15,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "raster/stage2_clip.h"
 #include "raster_test_util.h"
 #include "tolerances.h"
 
@@ -438,6 +439,56 @@ TEST(ClipViewport, TriangleMapsThroughViewport) {
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 32; ++x) expected[fb.pixelIndex(x, y)] = coversTopLeft(image, x, y) ? 1 : 0;
   EXPECT_TRUE(stencilEquals(fb, expected));
+}
+
+
+// ---------------------------------------------------------------------------
+// Vertices made on the w > 0 plane (depth clamp on, so no near plane).
+// ---------------------------------------------------------------------------
+
+// The clipper's new vertex has w near 1e-30 while the float rounding of its
+// interpolated x is about 1e-6: x / w once reached 1e20, past the
+// fixed-point budget, and the edge functions overflowed (found by
+// fuzz_raster; the sanitizer build reports the overflow). Such a vertex now
+// sits on the guard band: each pixel is still counted at most once.
+TEST(ClipGuardBand, VertexOnTheWPlaneStaysInTheBand) {
+  const std::vector<std::vector<glm::vec4>> triangles = {
+      {{1e-3f, 0.7f, 0.5f, 1.0f}, {0.9f, -0.3f, 0.5f, 1.0f}, {-123.456f, 77.7f, 0.5f, -0.987654f}},
+      {{-0.8f, -0.6f, 0.25f, 1.0f}, {-0.1f, 0.9f, 0.25f, 1.0f}, {3.14159f, -271.828f, 0.25f, -1.61803f}},
+  };
+  for (const std::vector<glm::vec4>& triangle : triangles) {
+    Rasterizer rast;
+    Framebuffer fb = makeFramebuffer(64, 64, 0);
+    clearAll(rast, fb, glm::vec4(0.0f), 1.0f, 0);
+    RenderState state = countingState();
+    state.depth.clamp = true;
+    Geometry g;
+    g.clip = triangle;
+    rast.draw(fb, makeDraw(state, std::move(g), {}));
+    rast.finish();
+    int covered = 0;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        ASSERT_LE(stencilAt(fb, x, y), 1) << x << "," << y;
+        covered += stencilAt(fb, x, y);
+      }
+    EXPECT_GT(covered, 64 * 64 / 8);  // the visible part reaches far across the target
+  }
+}
+
+// The same at the stage itself: a vertex on the w plane whose x is float
+// rounding lands on the guard band, not 1e24 pixels away.
+TEST(ClipGuardBand, WindowTransformKeepsRoundedVerticesOnTheBand) {
+  const ClipContext ctx = makeClipContext(RenderState{}, 0, 64, 64);
+  VertexOut v;
+  v.clip = glm::vec4(3.8e-6f, -2.1e-6f, 0.0f, 1.0e-30f);
+  WindowVertex w;
+  ASSERT_TRUE(toWindow(ctx, v, w));
+  const double band = double(kGuardBandPixels) + 64.0;
+  EXPECT_LE(std::abs(w.x), band);
+  EXPECT_LE(std::abs(w.y), band);
+  EXPECT_GT(w.x, 64.0);  // still on its own side: to the right...
+  EXPECT_GT(w.y, 64.0);  // ...and below (y down)
 }
 
 }  // namespace
