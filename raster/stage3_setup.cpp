@@ -140,8 +140,12 @@ SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const 
   if (ctx.polygonOffset.fillEnabled) {
     const double m = std::max(std::abs(t.dDepthDx), std::abs(t.dDepthDy));
     const float maxDepth = std::max({v[0].window->depth, v[1].window->depth, v[2].window->depth});
-    t.depthAtV0 += m * ctx.polygonOffset.factor +
-                   minimumResolvableDepthDifference(maxDepth) * ctx.polygonOffset.units;
+    const double offset =
+        m * ctx.polygonOffset.factor + minimumResolvableDepthDifference(maxDepth) * ctx.polygonOffset.units;
+    // A NaN offset (NaN factor or units, or an infinite one times 0) is no
+    // offset: GL leaves it undefined, and a NaN depth would reach the buffer
+    // through the clamp (found by fuzz_raster). Infinities clamp to [0, 1].
+    if (!std::isnan(offset)) t.depthAtV0 += offset;
   }
 
   for (int i = 0; i < 3; ++i) t.invW[i] = v[i].window->invW;

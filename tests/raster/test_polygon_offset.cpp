@@ -7,6 +7,8 @@
 //   r: for a float32 depth buffer, 2^(e - 23) with e the exponent of the
 //      largest depth of the primitive: the ulp of that depth, e.g. 2^-24 for
 //      depths in [0.5, 1), 2^-25 in [0.25, 0.5).
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "raster_test_util.h"
@@ -159,6 +161,18 @@ TEST(OffsetEnable, DisabledFillMeansNoOffset) {
   drawAndMeasure(scene, {false, 4.0f, 1000.0f}, [&](int x, int y, double measured) {
     ASSERT_NEAR(measured, 0.0, tol::depth(scene.maxDepth)) << "pixel " << x << "," << y;
   });
+}
+
+// A NaN factor or units is no offset, never a NaN in the depth buffer
+// (found by fuzz_raster: NaN passed the [0, 1] clamp).
+TEST(OffsetEnable, NaNOffsetMeansNoOffset) {
+  const OffsetScene scene(0.6, 0.002, 0.0015);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const PolygonOffset offset : {PolygonOffset{true, nan, 0.0f}, PolygonOffset{true, 1.0f, nan}}) {
+    drawAndMeasure(scene, offset, [&](int x, int y, double measured) {
+      ASSERT_NEAR(measured, 0.0, tol::depth(scene.maxDepth)) << "pixel " << x << "," << y;
+    });
+  }
 }
 
 }  // namespace
