@@ -147,6 +147,12 @@ SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const 
     // through the clamp (found by fuzz_raster). Infinities clamp to [0, 1].
     if (!std::isnan(offset)) t.depthAtV0 += offset;
   }
+  // A depth plane that float range cannot hold (a sliver whose gradient
+  // overflows, inf - inf) would write NaN depths: such a triangle is
+  // degenerate for the depth stage and draws nothing (found by fuzz_raster).
+  if (!std::isfinite(t.dDepthDx) || !std::isfinite(t.dDepthDy) || std::isnan(t.depthAtV0)) {
+    return SetupResult::Degenerate;
+  }
 
   for (int i = 0; i < 3; ++i) t.invW[i] = v[i].window->invW;
   t.varyingOffset = uint32_t(varyings.size());
