@@ -3,6 +3,10 @@
 # runs each for SECONDS (default 60), seeded with tests/fuzz/seeds, the shared
 # scenes and the glTF-Validator corpus. A crash leaves its input in build-fuzz/ and fails.
 #   usage: tools/fuzz.sh [SECONDS]
+# SHADOWLAB_FUZZ_SEED fixes libFuzzer's random seed (CI uses 1, so a run
+# explores the same inputs each time); unset, every run differs.
+# SHADOWLAB_FUZZ_RUNS stops each target after that many inputs (SECONDS
+# stays the upper bound), so a CI run does the same work on any machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -30,6 +34,8 @@ if [[ -d $shared ]]; then
 fi
 
 cd build-fuzz
+runs=()
+[[ -n ${SHADOWLAB_FUZZ_RUNS:-} ]] && runs=(-runs="$SHADOWLAB_FUZZ_RUNS")
 export ASAN_OPTIONS=detect_leaks=0
-./tests/fuzz/fuzz_gltf -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 corpus/gltf
-./tests/fuzz/fuzz_raster -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 corpus/raster
+./tests/fuzz/fuzz_gltf -seed="${SHADOWLAB_FUZZ_SEED:-0}" -max_total_time="$seconds" "${runs[@]}" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 corpus/gltf
+./tests/fuzz/fuzz_raster -seed="${SHADOWLAB_FUZZ_SEED:-0}" -max_total_time="$seconds" "${runs[@]}" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 corpus/raster

@@ -5,6 +5,7 @@
 #   usage: tools/lint.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
+SHADOWLAB_LINT=1 tools/setup.sh packages
 [[ -f build/compile_commands.json ]] || tools/setup.sh
 jobs=$(nproc 2>/dev/null || echo 2)
 mapfile -t sources < <(git ls-files 'raster/*.cpp' 'pipeline/*.cpp' 'techniques/*.cpp' 'tools/*.cpp')

@@ -18,6 +18,8 @@ packages=(
 if [[ ${SHADOWLAB_BROWSER:-0} == 1 ]]; then packages+=(chromium); fi
 # clang and its libFuzzer runtime for tools/fuzz.sh, on request too.
 if [[ ${SHADOWLAB_FUZZ:-0} == 1 ]]; then packages+=(clang libclang-rt-14-dev); fi
+# clang-tidy (with run-clang-tidy) for tools/lint.sh.
+if [[ ${SHADOWLAB_LINT:-0} == 1 ]]; then packages+=(clang-tidy); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
