@@ -17,10 +17,14 @@ namespace sl::cli {
 namespace fs = std::filesystem;
 
 void addJudgeFlags(CLI::App& command, JudgeFlags& flags) {
-  addViewFlags(command, flags.view);
   command.add_option("--technique", flags.technique, "technique name (see 'shadowlab techniques')")->required();
   command.add_option("--set", flags.sets, "technique parameter KEY=VALUE (repeatable)")->allow_extra_args(false);
   command.add_option("--report", flags.report, "report folder (created if missing; its parent must exist)")->required();
+  addJudgingFlags(command, flags);
+}
+
+void addJudgingFlags(CLI::App& command, JudgeFlags& flags) {
+  addViewFlags(command, flags.view);
   command.add_option("--judge-light", flags.judgeLight, "index of the light whose shadows are judged")
       ->capture_default_str();
   command.add_option("--aliasing-radius", flags.aliasingRadius,
@@ -44,12 +48,14 @@ void addJudgeFlags(CLI::App& command, JudgeFlags& flags) {
 
 // ---- Session ---------------------------------------------------------------------
 
-DiffSession::DiffSession(const JudgeFlags& flags)
+DiffSession::DiffSession(const JudgeFlags& flags,
+                         const std::vector<std::pair<const Technique*, std::vector<std::string>>>& alsoRun)
     : flags_(flags), context_({flags.view.threads, raster::kDefaultTileSize}) {
   // Step 1: every flag, before the scene is read.
   technique_ = findTechnique(flags.technique);
   if (!technique_) throw UsageError("unknown technique '" + flags.technique + "' (see 'shadowlab techniques')");
   technique_->parse(flags.sets);  // unknown keys fail here
+  for (const auto& [technique, sets] : alsoRun) technique->parse(sets);
   checkOutputFolder(flags.report, "--report");
   if (flags.aliasingRadius < 0 || flags.aliasingRadius > 1000)
     throw UsageError("--aliasing-radius must be in [0, 1000] pixels");
@@ -65,6 +71,7 @@ DiffSession::DiffSession(const JudgeFlags& flags)
   // Step 2: the scene and the view.
   scene_ = loadScene(flags.view);
   technique_->prepareScene(scene_, technique_->parse(flags.sets));
+  for (const auto& [technique, sets] : alsoRun) technique->prepareScene(scene_, technique->parse(sets));
   request_ = makeRequest(scene_, flags.view);
   request_.scene = &scene_;
   request_.recordShadowCasters = true;  // lets the report tell acne from other false shadow
@@ -81,13 +88,13 @@ DiffSession::DiffSession(const JudgeFlags& flags)
 
 DiffSession::~DiffSession() = default;
 
-report::DiffView DiffSession::run(const std::vector<std::string>& sets) {
-  const ParameterSet parameters = technique_->parse(sets);
+report::DiffView DiffSession::run(const Technique& technique, const std::vector<std::string>& sets) {
+  const ParameterSet parameters = technique.parse(sets);
   const std::vector<Light>& lights = request_.lights;
 
   // Step 1: the technique's frame.
   Frame frame;
-  technique_->render(context_, request_, parameters, frame);
+  technique.render(context_, request_, parameters, frame);
 
   // Step 2: the truth, for the very surfaces the frame holds; kept while they stay.
   truthReused_ = truth_ && frame.position == truthPositions_ && frame.primitiveId == truthPrimitives_ &&
@@ -115,8 +122,8 @@ report::DiffView DiffSession::run(const std::vector<std::string>& sets) {
   m.lightIndex = flags_.judgeLight;
   m.light = lights[size_t(flags_.judgeLight)];
   m.lightCount = int(lights.size());
-  m.technique = std::string(technique_->name());
-  for (const TechniqueParameter& p : technique_->parameters()) m.parameters.emplace_back(p.name, parameters.text(p.name));
+  m.technique = std::string(technique.name());
+  for (const TechniqueParameter& p : technique.parameters()) m.parameters.emplace_back(p.name, parameters.text(p.name));
   m.parameters.emplace_back(std::string("truth ") + kTruthLightRadiusKey, fmt::format("{}", lightRadius_));
   m.aliasingRadius = flags_.aliasingRadius;
   m.contactDistance = classifyOptions_.contactDistance;

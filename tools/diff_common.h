@@ -37,21 +37,30 @@ struct JudgeFlags {
 // radius, which every technique can be judged against.
 inline constexpr const char* kTruthLightRadiusKey = "light_radius";
 
-// --technique, --set, --report, --judge-light, --aliasing-radius,
-// --contact-fraction, --stencil-count, and the view flags.
+// --technique, --set, --report, and the judging flags below.
 void addJudgeFlags(CLI::App& command, JudgeFlags& flags);
+// How a frame is judged: --judge-light, --aliasing-radius, --contact-fraction,
+// --light-radius, --area-samples, --stencil-count, and the view flags
+// (`shadowlab compare` names its techniques its own way).
+void addJudgingFlags(CLI::App& command, JudgeFlags& flags);
 
 // One scene and view, judged for any number of parameter sets. The truth is
 // computed once and kept while the frames' visible surfaces stay the same.
 class DiffSession {
  public:
   // Loads the scene and checks every flag; throws UsageError or InputError.
-  explicit DiffSession(const JudgeFlags& flags);
+  // `alsoRun`: further techniques, each with its --set assignments, that
+  // run(technique, sets) will render (`shadowlab compare`); they are checked
+  // and prepare the scene too, so that the truth sees what each one draws.
+  explicit DiffSession(const JudgeFlags& flags,
+                       const std::vector<std::pair<const Technique*, std::vector<std::string>>>& alsoRun = {});
   ~DiffSession();
 
   const Technique& technique() const { return *technique_; }
   // Renders with these --set assignments and judges the frame.
-  report::DiffView run(const std::vector<std::string>& sets);
+  report::DiffView run(const std::vector<std::string>& sets) { return run(*technique_, sets); }
+  // The same for another technique given at construction.
+  report::DiffView run(const Technique& technique, const std::vector<std::string>& sets);
   const Scene& scene() const { return scene_; }
   // The truth's area-light radius for the next run() (a new radius means a
   // new truth).
