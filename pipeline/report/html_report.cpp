@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <system_error>
 
@@ -240,6 +241,56 @@ console.log('shadowlab report: ok: chart drawn');
   }
   html += "</table>\n";
   html += "<h2>The best point: " + escapeHtml(bestText) + "</h2>\n" + diffSection(best);
+  return html + kPageEnd;
+}
+
+// ---- Compare -------------------------------------------------------------------
+
+std::string comparePage(const std::vector<DiffView>& views) {
+  const DiffMetrics& first = views.at(0).metrics;
+  const std::string title = fmt::format("shadowlab compare: {} techniques", views.size());
+  std::string html = pageStart(title) + "<h1>" + escapeHtml(title) + "</h1>\n";
+  html += fmt::format("<p class=\"sub\">{}, {} x {}, judged for light {} ({}) of {}; the least of each column is in "
+                      "bold.</p>\n",
+                      escapeHtml(first.scene), first.width, first.height, first.lightIndex,
+                      lightTypeName(first.light.type), first.lightCount);
+
+  // Step 1: the table, the least of each column in bold.
+  const std::vector<ComparisonFigure> header = comparisonFigures(first);
+  std::vector<double> least(header.size(), std::numeric_limits<double>::infinity());
+  for (const DiffView& view : views) {
+    const std::vector<ComparisonFigure> figures = comparisonFigures(view.metrics);
+    for (size_t i = 0; i < figures.size(); ++i) least[i] = std::min(least[i], figures[i].value);
+  }
+  html += "<h2>Figures</h2>\n<table id=\"compare\">\n<tr><th>technique</th><th>parameters</th>";
+  for (const ComparisonFigure& f : header) html += "<th>" + escapeHtml(f.label) + "</th>";
+  html += "</tr>\n";
+  for (const DiffView& view : views) {
+    std::string parameters;
+    for (const auto& [key, value] : view.metrics.parameters)
+      if (!value.empty()) parameters += (parameters.empty() ? "" : ", ") + key + "=" + value;
+    html += "<tr><td>" + escapeHtml(view.metrics.technique) + "</td><td>" + escapeHtml(parameters) + "</td>";
+    const std::vector<ComparisonFigure> figures = comparisonFigures(view.metrics);
+    for (size_t i = 0; i < figures.size(); ++i)
+      html += fmt::format("<td{}>{:.{}f}</td>", figures[i].value == least[i] ? " style=\"font-weight: 600\"" : "",
+                          figures[i].value, figures[i].decimals);
+    html += "</tr>\n";
+  }
+  html += "</table>\n";
+
+  // Step 2: the pictures, one row per technique, the error maps' legend once.
+  html += "<h2>Error map colours</h2>\n" + legend(classLegend()) + "\n";
+  html += "<h2>Ground truth</h2>\n<div class=\"grid\">\n" +
+          figure(views[0].truth, "ground truth: the surfaces of " + first.technique + " shaded with Embree's visibility") +
+          "</div>\n";
+  for (const DiffView& view : views) {
+    html += "<h2>" + escapeHtml(view.metrics.technique) + "</h2>\n<div class=\"grid\">\n";
+    html += figure(view.technique, "technique: " + view.metrics.technique);
+    html += figure(errorMap(view.classification, view.technique),
+                   fmt::format("error class: {} false pixels ({:.3f} %)", view.metrics.counts.falseTotal(),
+                               view.metrics.counts.falsePercent()));
+    html += "</div>\n";
+  }
   return html + kPageEnd;
 }
 

@@ -31,6 +31,11 @@ std::string diffPage(const DiffView& view);
 // best point, and that point's diff section. chartJs is the library's source.
 std::string sweepPage(const Sweep& sweep, const DiffView& best, const std::string& chartJs);
 
+// The comparison page: one technique per row of a table of its figures
+// (comparisonFigures), then each technique's image beside its error map.
+// Every view is of the same scene, view and judged light.
+std::string comparePage(const std::vector<DiffView>& views);
+
 // Where Debian's libjs-chart.js puts the UMD build; SHADOWLAB_CHARTJS
 // overrides it.
 std::filesystem::path chartJsPath();

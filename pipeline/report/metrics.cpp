@@ -25,6 +25,19 @@ void setFigures(DiffMetrics& metrics, const Classification& classification) {
   metrics.stencilCountErrors = classification.stencilCountErrors;
 }
 
+std::vector<ComparisonFigure> comparisonFigures(const DiffMetrics& metrics) {
+  const ClassCounts& c = metrics.counts;
+  return {
+      {"false %", "false_percent", c.falsePercent(), 3},
+      {"acne", "false_shadow_acne", double(c.falseShadowAcne), 0},
+      {"other false shadow", "false_shadow_other", double(c.falseShadowOther), 0},
+      {"contact false light (peter-panning)", "false_light_contact", double(c.falseLightContact), 0},
+      {"other false light", "false_light_other", double(c.falseLightOther), 0},
+      {"aliasing", "aliasing", double(c.aliasing()), 0},
+      {"visibility MAE", "visibility_mae", metrics.visibilityMae, 5},
+  };
+}
+
 const char* lightTypeName(Light::Type type) {
   switch (type) {
     case Light::Type::Point: return "point";

@@ -62,6 +62,15 @@ DiffMetrics metricsFromJson(const nlohmann::ordered_json& json);
 // The rows of the report's metrics table: (label, value as text).
 std::vector<std::pair<std::string, std::string>> metricsTable(const DiffMetrics& metrics);
 
+// The figures `shadowlab compare` sets side by side, in its table's order.
+struct ComparisonFigure {
+  const char* label;  // the table's column
+  const char* key;    // the JSON name
+  double value;
+  int decimals;  // 0 for pixel counts
+};
+std::vector<ComparisonFigure> comparisonFigures(const DiffMetrics& metrics);
+
 // "point" / "spot" / "directional".
 const char* lightTypeName(Light::Type type);
 
