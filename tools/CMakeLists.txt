@@ -8,6 +8,7 @@ add_library(shadowlab_cli STATIC
   diff_command.cpp
   sweep_command.cpp
   cascades_command.cpp
+  compare_command.cpp
 )
 target_include_directories(shadowlab_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadowlab_cli PUBLIC shadowlab_techniques shadowlab_truth shadowlab_report CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -17,5 +17,6 @@ Run addTruthCommand(CLI::App& app);
 Run addDiffCommand(CLI::App& app);
 Run addSweepCommand(CLI::App& app);
 Run addCascadesCommand(CLI::App& app);
+Run addCompareCommand(CLI::App& app);
 
 }  // namespace sl::cli

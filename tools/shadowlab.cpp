@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   const std::vector<sl::cli::Run> commands = {sl::cli::addRenderCommand(app), sl::cli::addTechniquesCommand(app),
                                               sl::cli::addBenchCommand(app), sl::cli::addTruthCommand(app),
                                               sl::cli::addDiffCommand(app), sl::cli::addSweepCommand(app),
-                                              sl::cli::addCascadesCommand(app)};
+                                              sl::cli::addCascadesCommand(app), sl::cli::addCompareCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

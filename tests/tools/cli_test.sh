@@ -221,6 +221,27 @@ expect_error "negative swept radius" "$work/sweep-bad" sweep --technique unshado
 expect_ok "render shadow-map" render --technique shadow-map --set size=512 --width 64 --height 36 --out "$work/sm.png"
 expect_error "shadow-map size 0" "$work/sm0.png" render --technique shadow-map --set size=0 --out "$work/sm0.png"
 
+# compare (issue 5): several techniques against one truth, on one page.
+expect_ok "compare three techniques" compare --technique shadow-map --technique pcf --technique raytraced-shadow \
+  --set shadow-map:size=256 --set pcf:size=256 --judge-light 1 --width 64 --height 36 --report "$work/compare"
+for file in index.html compare.json truth.png shadow-map.png shadow-map-errors.png pcf-errors.png raytraced-shadow.png; do
+  [[ -s $work/compare/$file ]] && pass || fail "compare wrote $file"
+done
+[[ $(grep -c '"technique": "' "$work/compare/compare.json") -ge 3 ]] && pass || fail "compare.json names every technique"
+[[ $(grep -c '"truth_computed": true' "$work/compare/compare.json") -eq 1 ]] && pass || fail "compare computes the truth once"
+grep -q '"size": "256"' "$work/compare/compare.json" && pass || fail "compare passes TECH:KEY=VALUE to its technique"
+[[ $(grep -c '<tr><td>' "$work/compare/index.html") -eq 3 ]] && pass || fail "the compare page has one row per technique"
+expect_error "compare an unknown technique" "$work/compare-bad" compare --technique pcf --technique nope \
+  --report "$work/compare-bad"
+expect_error "compare an unknown parameter" "$work/compare-bad" compare --technique pcf --set pcf:nope=1 \
+  --report "$work/compare-bad"
+expect_error "compare --set without its technique" "$work/compare-bad" compare --technique pcf --set size=256 \
+  --report "$work/compare-bad"
+expect_error "compare --set for another technique" "$work/compare-bad" compare --technique pcf \
+  --set shadow-map:size=256 --report "$work/compare-bad"
+expect_error "compare a technique twice" "$work/compare-bad" compare --technique pcf --technique pcf \
+  --report "$work/compare-bad"
+
 # An interrupted run leaves the old file or the whole new one, never a part
 # of it: outputs go to a temporary file in the same folder, renamed into
 # place. Killed at several moments, before, during and after the write.
