@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# The shadow-map study: on the default scene and on the zdm2 arena, judged
+# for the sun, the compare page of every shadow-map technique, then for each
+# technique a sweep of constant_bias and of slope_bias, and diffs at map
+# sizes 512 to 8192 (powers of two: `shadowlab sweep` steps linearly), each
+# only where the technique has the parameter. Writes OUT_DIR/index.html
+# linking every report and OUT_DIR/summary.txt (the best point of each sweep,
+# the false percentage at each size).
+#   usage: tools/shadow_map_study.sh [OUT_DIR]   (default out/shadow-maps)
+# Environment: SHADOWLAB (the binary, default build/tools/shadowlab),
+# SHADOWLAB_SHARED (the shared folder, default ../shared), STUDY_WIDTH and
+# STUDY_HEIGHT (default 640 x 360), STUDY_STEPS (sweep points, default 11),
+# STUDY_SIZES (default "512 1024 2048 4096 8192"): smaller values for a quick run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+out=${1:-out/shadow-maps}
+shadowlab=${SHADOWLAB:-build/tools/shadowlab}
+shared=${SHADOWLAB_SHARED:-../shared}
+width=${STUDY_WIDTH:-640}
+height=${STUDY_HEIGHT:-360}
+steps=${STUDY_STEPS:-11}
+sizes=${STUDY_SIZES:-512 1024 2048 4096 8192}
+[[ -x $shadowlab ]] || { echo "shadow_map_study: $shadowlab is not built" >&2; exit 2; }
+mkdir -p "$out"
+
+# The scenes: name, then the view and judged light (the sun: the default
+# scene's second light, the arena's first), then the constant_bias range in
+# world units (the arena is about a hundred times larger).
+scenes=(default zdm2)
+declare -A view=(
+  [default]="--judge-light 1"
+  [zdm2]="$shared/scenes/sauerbraten_zdm2/zdm2.glb --eye 0,700,500 --target 0,0,0 --judge-light 0"
+)
+declare -A constant_range=([default]="0:0.1" [zdm2]="0:10")
+slope_range="0:6"
+
+# Every technique of the compare page (its default list) and its parameters,
+# read from `shadowlab techniques`.
+catalogue=$("$shadowlab" techniques)
+mapfile -t techniques < <(grep -E '^(pcf|raytraced-shadow|[a-z-]*shadow-map)$' <<<"$catalogue")
+has_parameter() {  # technique key
+  awk -v t="$1" -v k="--set $2=" '/^[^ ]/ { on = ($0 == t) } on && index($0, k) { found = 1 } END { exit !found }' \
+    <<<"$catalogue"
+}
+
+links=()
+summary="$out/summary.txt"
+printf 'shadow-map study, %s x %s, judged for the sun\n' "$width" "$height" >"$summary"
+for scene in "${scenes[@]}"; do
+  # shellcheck disable=SC2086  # the view is a list of words
+  read -ra flags <<<"${view[$scene]}"
+  flags+=(--width "$width" --height "$height")
+  printf '\n== %s\n' "$scene" >>"$summary"
+
+  # Step 1: every technique side by side.
+  "$shadowlab" compare "${flags[@]}" --report "$out/$scene-compare" >/dev/null
+  links+=("$scene-compare|$scene: every shadow-map technique compared")
+
+  for technique in "${techniques[@]}"; do
+    # Step 2: the bias sweeps, each from 0 (no bias).
+    for key in constant_bias slope_bias; do
+      has_parameter "$technique" "$key" || continue
+      range=${constant_range[$scene]}
+      [[ $key == slope_bias ]] && range=$slope_range
+      report="$scene-$technique-$key"
+      line=$("$shadowlab" sweep "${flags[@]}" --technique "$technique" --param "$key=$range:$steps" --quiet \
+        --report "$out/$report")
+      best=$(sed -n 's/.*(least total error at \(.*\))$/\1/p' <<<"$line")
+      false_total=$(sed -n '/"best": {/,$p' "$out/$report/sweep.json" | grep -o '"false_total": [0-9]*' | grep -o '[0-9]*$')
+      printf '%-26s %-14s sweep %-10s best %s: %s false pixels\n' "$technique" "$key" "$range" "$best" \
+        "$false_total" >>"$summary"
+      links+=("$report|$scene: $technique over $key $range")
+    done
+
+    # Step 3: the map sizes, one diff each.
+    has_parameter "$technique" size || continue
+    figures=""
+    for size in $sizes; do
+      report="$scene-$technique-size-$size"
+      "$shadowlab" diff "${flags[@]}" --technique "$technique" --set "size=$size" --report "$out/$report" >/dev/null 2>&1
+      percent=$(grep -o '"false_percent": [0-9.e+-]*' "$out/$report/metrics.json" | head -1 | grep -o '[0-9.e+-]*$')
+      figures+=$(printf ' %s:%.3f%%' "$size" "$percent")
+      links+=("$report|$scene: $technique at size $size")
+    done
+    printf '%-26s %-14s false at size%s\n' "$technique" size "$figures" >>"$summary"
+  done
+done
+
+# Step 4: the index, written last.
+{
+  printf '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n<title>shadow-map study</title>\n'
+  printf '</head>\n<body>\n<h1>shadow-map study (%s x %s, the sun)</h1>\n<ul>\n' "$width" "$height"
+  for link in "${links[@]}"; do printf '<li><a href="%s/index.html">%s</a></li>\n' "${link%%|*}" "${link#*|}"; done
+  printf '</ul>\n<h2>Summary</h2>\n<pre>\n'
+  sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g' "$summary"
+  printf '</pre>\n</body>\n</html>\n'
+} >"$out/index.html"
+cat "$summary"
+echo "open $out/index.html"
