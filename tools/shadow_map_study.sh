@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # The shadow-map study: on the default scene and on the zdm2 arena, judged
 # for the sun, the compare page of every shadow-map technique, then for each
-# technique a sweep of constant_bias and of slope_bias, and diffs at map
-# sizes 512 to 8192 (powers of two: `shadowlab sweep` steps linearly), each
-# only where the technique has the parameter. Writes OUT_DIR/index.html
+# technique a sweep of constant_bias and of slope_bias (each with the other
+# biases, and offset_units, at 0) and diffs at the map sizes 512 to 8192 (at
+# the default biases; powers of two, which `shadowlab sweep`'s linear steps
+# cannot give), each only where the technique has the parameter. Writes OUT_DIR/index.html
 # linking every report and OUT_DIR/summary.txt (the best point of each sweep,
 # the false percentage at each size).
-#   usage: tools/shadow_map_study.sh [OUT_DIR]   (default out/shadow-maps)
+#   usage: tools/shadow_map_study.sh [OUT_DIR]   (default out/shadow-maps in the checkout)
 # Environment: SHADOWLAB (the binary, default build/tools/shadowlab),
 # SHADOWLAB_SHARED (the shared folder, default ../shared), STUDY_WIDTH and
 # STUDY_HEIGHT (default 640 x 360), STUDY_STEPS (sweep points, default 11),
 # STUDY_SIZES (default "512 1024 2048 4096 8192"): smaller values for a quick run.
 set -euo pipefail
+[[ $# -le 1 ]] || { echo "usage: shadow_map_study.sh [OUT_DIR]" >&2; exit 2; }
+out=${1:+$(realpath -m "$1")}  # a given folder is relative to where the script is run
 cd "$(dirname "$0")/.."
-
-out=${1:-out/shadow-maps}
+out=${out:-out/shadow-maps}
 shadowlab=${SHADOWLAB:-build/tools/shadowlab}
 shared=${SHADOWLAB_SHARED:-../shared}
 width=${STUDY_WIDTH:-640}
@@ -48,7 +50,6 @@ links=()
 summary="$out/summary.txt"
 printf 'shadow-map study, %s x %s, judged for the sun\n' "$width" "$height" >"$summary"
 for scene in "${scenes[@]}"; do
-  # shellcheck disable=SC2086  # the view is a list of words
   read -ra flags <<<"${view[$scene]}"
   flags+=(--width "$width" --height "$height")
   printf '\n== %s\n' "$scene" >>"$summary"
@@ -63,9 +64,14 @@ for scene in "${scenes[@]}"; do
       has_parameter "$technique" "$key" || continue
       range=${constant_range[$scene]}
       [[ $key == slope_bias ]] && range=$slope_range
+      # The other biases at 0, so that the sweep shows this one alone.
+      others=()
+      for other in constant_bias slope_bias offset_units; do
+        [[ $other != "$key" ]] && has_parameter "$technique" "$other" && others+=(--set "$other=0")
+      done
       report="$scene-$technique-$key"
-      line=$("$shadowlab" sweep "${flags[@]}" --technique "$technique" --param "$key=$range:$steps" --quiet \
-        --report "$out/$report")
+      line=$("$shadowlab" sweep "${flags[@]}" --technique "$technique" "${others[@]}" --param "$key=$range:$steps" \
+        --quiet --report "$out/$report")
       best=$(sed -n 's/.*(least total error at \(.*\))$/\1/p' <<<"$line")
       false_total=$(sed -n '/"best": {/,$p' "$out/$report/sweep.json" | grep -o '"false_total": [0-9]*' | grep -o '[0-9]*$')
       printf '%-26s %-14s sweep %-10s best %s: %s false pixels\n' "$technique" "$key" "$range" "$best" \
@@ -78,7 +84,13 @@ for scene in "${scenes[@]}"; do
     figures=""
     for size in $sizes; do
       report="$scene-$technique-size-$size"
-      "$shadowlab" diff "${flags[@]}" --technique "$technique" --set "size=$size" --report "$out/$report" >/dev/null 2>&1
+      # A size the technique refuses (cube-shadow-map's six faces stop at 4096) is noted, not fatal.
+      if ! error=$("$shadowlab" diff "${flags[@]}" --technique "$technique" --set "size=$size" \
+        --report "$out/$report" 2>&1 >/dev/null); then
+        figures+=" $size:refused"
+        printf '%-26s size %s refused: %s\n' "$technique" "$size" "$(tail -1 <<<"$error")" >>"$summary"
+        continue
+      fi
       percent=$(grep -o '"false_percent": [0-9.e+-]*' "$out/$report/metrics.json" | head -1 | grep -o '[0-9.e+-]*$')
       figures+=$(printf ' %s:%.3f%%' "$size" "$percent")
       links+=("$report|$scene: $technique at size $size")
