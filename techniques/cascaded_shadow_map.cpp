@@ -227,11 +227,9 @@ float CascadedShadow::sample(int cascade, const glm::vec3& pWorld, const glm::ve
   const glm::vec3 receiver = biasedReceiver(light_, map.view, pWorld, normal, constantBias_, normalOffset_);
   const std::optional<MapPoint> point = toMap(map.view, map.size, receiver);
   if (!point) return 1.0f;  // outside the cascade's box: lit
-  // Nearest texel.
-  const int tx = std::min(int(point->x), map.size - 1), ty = std::min(int(point->y), map.size - 1);
-  if (point->depth <= map.depthAt(tx, ty)) return 1.0f;
-  if (caster) *caster = map.casterAt(tx, ty);
-  return 0.0f;
+  const ShadowSample nearest = compareNearest(map, *point);
+  if (caster && nearest.visibility == 0.0f) *caster = nearest.caster;
+  return nearest.visibility;
 }
 
 float CascadedShadow::visibility(const glm::vec3& pWorld, const glm::vec3& normal, int32_t* caster) const {

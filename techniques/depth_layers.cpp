@@ -49,9 +49,9 @@ void renderDepthLayerShadows(RenderContext& context, const FrameRequest& request
               biasedReceiver(light, view, pWorld, normal, settings.constantBiasWorld, settings.normalOffsetTexels);
           const std::optional<MapPoint> point = toMap(view, size, receiver);
           if (!point) return ShadowSample{};  // outside the light's frustum: lit
-          const int tx = std::min(int(point->x), size - 1), ty = std::min(int(point->y), size - 1);
-          if (point->depth <= threshold(tx, ty)) return ShadowSample{};
-          return ShadowSample{0.0f, layers.first.casterAt(tx, ty)};
+          const Texel texel = nearestTexel(size, *point);
+          if (point->depth <= threshold(texel.x, texel.y)) return ShadowSample{};
+          return ShadowSample{0.0f, layers.first.casterAt(texel.x, texel.y)};
         };
       },
       frame);

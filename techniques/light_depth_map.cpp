@@ -350,9 +350,9 @@ std::optional<MapPoint> receiverInMap(const Light& light, const LightDepthMap& m
 }
 
 ShadowSample compareNearest(const LightDepthMap& map, const MapPoint& point) {
-  const int tx = std::min(int(point.x), map.size - 1), ty = std::min(int(point.y), map.size - 1);
-  if (point.depth <= map.depthAt(tx, ty)) return {1.0f, -1};
-  return {0.0f, map.casterAt(tx, ty)};
+  const Texel texel = nearestTexel(map.size, point);
+  if (point.depth <= map.depthAt(texel.x, texel.y)) return {1.0f, -1};
+  return {0.0f, map.casterAt(texel.x, texel.y)};
 }
 
 void renderShadowedFrame(RenderContext& context, const FrameRequest& request, std::span<const DrawItem> items,

@@ -5,6 +5,7 @@
 // receiver's way into the map with the classic biases.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <optional>
 #include <span>
@@ -83,6 +84,15 @@ struct MapPoint {
   float depth = 0.0f;
 };
 std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& pWorld);
+
+// The texel a map point falls in (GL NEAREST); a point on the map's right or
+// bottom edge takes the last column or row.
+struct Texel {
+  int x = 0, y = 0;
+};
+inline Texel nearestTexel(int size, const MapPoint& point) {
+  return {std::min(int(point.x), size - 1), std::min(int(point.y), size - 1)};
+}
 
 // Receiver-plane depth bias (Isidoro 2006, "Shadow Mapping: GPU-based Tips
 // and Techniques", GDC): the gradient of the map's window depth along the

@@ -57,11 +57,11 @@ LightView fittedView(bool fitCamera, const FrameRequest& request, const Light& l
 // The receiver's depth compared with texel (tx, ty): its own, or with the
 // receiver-plane bias its plane's depth at the texel centre, less epsilon.
 float comparedDepth(const MapTest& test, const LightDepthMap& map, const MapPoint& point, const glm::vec3& pWorld,
-                    const glm::vec3& normal, int tx, int ty) {
+                    const glm::vec3& normal, const Texel& texel) {
   if (!test.receiverPlane) return point.depth;
   const std::optional<glm::vec2> gradient = receiverPlaneDepthGradient(map.view, map.size, pWorld, normal);
   if (!gradient) return point.depth - test.planeEpsilon;  // edge-on to the light: no plane to follow
-  const glm::vec2 toCentre(float(tx) + 0.5f - point.x, float(ty) + 0.5f - point.y);
+  const glm::vec2 toCentre(float(texel.x) + 0.5f - point.x, float(texel.y) + 0.5f - point.y);
   return point.depth + glm::dot(*gradient, toCentre) - test.planeEpsilon;
 }
 
@@ -84,13 +84,15 @@ void ShadowMapTechnique::render(RenderContext& context, const FrameRequest& requ
                             request.recordShadowCasters, map);
         // Pass 2, per receiver: biased, into the map, nearest texel.
         return [&](const glm::vec3& pWorld, const glm::vec3& normal) {
-          const std::optional<MapPoint> point = receiverInMap(light, map, pWorld, normal, bias);
-          if (!point) return ShadowSample{};  // outside the light's frustum: lit
-          const int tx = std::min(int(point->x), size - 1), ty = std::min(int(point->y), size - 1);
           const glm::vec3 receiver =
               biasedReceiver(light, map.view, pWorld, normal, bias.constantWorld, bias.normalOffsetTexels);
-          if (comparedDepth(test, map, *point, receiver, normal, tx, ty) <= map.depthAt(tx, ty)) return ShadowSample{};
-          return ShadowSample{0.0f, map.casterAt(tx, ty)};
+          const std::optional<MapPoint> point = toMap(map.view, size, receiver);
+          if (!point) return ShadowSample{};  // outside the light's frustum: lit
+          const Texel texel = nearestTexel(size, *point);
+          if (comparedDepth(test, map, *point, receiver, normal, texel) <= map.depthAt(texel.x, texel.y)) {
+            return ShadowSample{};
+          }
+          return ShadowSample{0.0f, map.casterAt(texel.x, texel.y)};
         };
       },
       frame);
