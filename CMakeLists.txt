@@ -16,7 +16,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 
 find_package(glm REQUIRED)
-find_package(TBB REQUIRED)
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
 find_package(TinyGLTF REQUIRED)
 # OpenImageIO through pkg-config: Debian 12's CMake config of OpenImageIO
 # names /usr/include/opencv4 as an include folder without depending on

@@ -7,7 +7,8 @@ add_library(shadowlab_raster STATIC
   stage3_setup.cpp
   stage4_bin.cpp
   stage5_coverage.cpp
+  worker_pool.cpp
   rasterizer.cpp
 )
 target_include_directories(shadowlab_raster PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(shadowlab_raster PUBLIC glm::glm PRIVATE TBB::tbb)
+target_link_libraries(shadowlab_raster PUBLIC glm::glm PRIVATE Threads::Threads)

@@ -4,16 +4,12 @@
 #include <stdexcept>
 #include <string>
 
-#include <oneapi/tbb/global_control.h>
-#include <oneapi/tbb/info.h>
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
-
 #include "raster/stage1_vertex.h"
 #include "raster/stage2_clip.h"
 #include "raster/stage3_setup.h"
 #include "raster/stage4_bin.h"
 #include "raster/stage5_coverage.h"
+#include "raster/worker_pool.h"
 
 namespace sl::raster {
 
@@ -155,15 +151,8 @@ void traceTriangle(const SetupTriangle& t, size_t draw, int x, int y, const Pixe
 }  // namespace
 
 struct Rasterizer::Impl {
-  explicit Impl(int threads) : arena(threads > 0 ? threads : tbb::task_arena::automatic) {
-    // More threads than cores are allowed (tests run 8 on 2 cores to check
-    // determinism); oneTBB caps its workers at the core count unless told.
-    if (threads > tbb::info::default_concurrency()) {
-      moreWorkers = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
-    }
-  }
-  std::unique_ptr<tbb::global_control> moreWorkers;
-  tbb::task_arena arena;
+  explicit Impl(int threads) : pool(threads) {}
+  WorkerPool pool;
   Framebuffer* target = nullptr;
   std::vector<DrawCall> queue;
   std::vector<DrawWork> work;  // reused by every finish()
@@ -230,11 +219,11 @@ struct Task {
 };
 
 // Stage 1: vertices, in parallel over fixed ranges of every draw.
-void shadeAllVertices(std::span<DrawWork> draws) {
+void shadeAllVertices(WorkerPool& pool, std::span<DrawWork> draws) {
   std::vector<Task> tasks;
   for (size_t d = 0; d < draws.size(); ++d)
     for (uint32_t first = 0; first < draws[d].call.vertexCount; first += kVerticesPerTask) tasks.push_back({d, first});
-  tbb::parallel_for(size_t(0), tasks.size(), [&](size_t t) {
+  pool.parallelFor(tasks.size(), [&](size_t t) {
     DrawWork& w = draws[tasks[t].draw];
     const uint32_t begin = tasks[t].index, end = std::min(begin + kVerticesPerTask, w.call.vertexCount);
     shadeVertices(w.call, begin, end, w.vertices);
@@ -243,11 +232,11 @@ void shadeAllVertices(std::span<DrawWork> draws) {
 }
 
 // Stages 2 to 4: clip, set up and bin, in parallel over chunks.
-void setupAllChunks(std::span<DrawWork> draws, const TileGrid& grid) {
+void setupAllChunks(WorkerPool& pool, std::span<DrawWork> draws, const TileGrid& grid) {
   std::vector<Task> tasks;
   for (size_t d = 0; d < draws.size(); ++d)
     for (uint32_t c = 0; c < draws[d].chunkCount; ++c) tasks.push_back({d, c});
-  tbb::parallel_for(size_t(0), tasks.size(), [&](size_t t) {
+  pool.parallelFor(tasks.size(), [&](size_t t) {
     DrawWork& w = draws[tasks[t].draw];
     setupChunk(w, grid, w.chunks[tasks[t].index]);
   });
@@ -298,49 +287,48 @@ void Rasterizer::finish() {
   impl_->target = nullptr;
   const std::span<DrawWork> draws(impl_->work.data(), drawCount);
 
-  impl_->arena.execute([&] {
-    shadeAllVertices(draws);
-    setupAllChunks(draws, grid);
-    std::vector<RasterStats> tileStats(size_t(grid.tileCount()));
-    tbb::parallel_for(0, grid.tileCount(),
-                      [&](int tile) { renderTile(tile, draws, grid, fb, config_, batch_, tileStats[size_t(tile)], debugLog_); });
-    // Counters summed in a fixed order; then release the draws' shaders (and
-    // what they captured).
-    for (const DrawWork& w : draws)
-      for (size_t c = 0; c < w.chunkCount; ++c) stats_ += w.chunks[c].stats;
-    for (const RasterStats& s : tileStats) stats_ += s;
-    for (DrawWork& w : draws) w.call = DrawCall{};
-    ++batch_;
+  WorkerPool& pool = impl_->pool;
+  shadeAllVertices(pool, draws);
+  setupAllChunks(pool, draws, grid);
+  std::vector<RasterStats> tileStats(size_t(grid.tileCount()));
+  pool.parallelFor(size_t(grid.tileCount()), [&](size_t tile) {
+    renderTile(int(tile), draws, grid, fb, config_, batch_, tileStats[tile], debugLog_);
   });
+  // Counters summed in a fixed order; then release the draws' shaders (and
+  // what they captured).
+  for (const DrawWork& w : draws)
+    for (size_t c = 0; c < w.chunkCount; ++c) stats_ += w.chunks[c].stats;
+  for (const RasterStats& s : tileStats) stats_ += s;
+  for (DrawWork& w : draws) w.call = DrawCall{};
+  ++batch_;
 }
 
 void Rasterizer::parallelFor(int count, const std::function<void(int)>& body) {
-  impl_->arena.execute([&] { tbb::parallel_for(0, count, [&](int i) { body(i); }); });
+  if (count > 0) impl_->pool.parallelFor(size_t(count), [&](size_t i) { body(int(i)); });
 }
 
 void Rasterizer::clear(Framebuffer& target, const ClearValues& values) {
   finish();
   const int width = target.width();
   const float depth = std::clamp(values.depth, 0.0f, 1.0f);
-  impl_->arena.execute([&] {
-    tbb::parallel_for(0, target.height(), [&](int y) {
-      const size_t begin = target.pixelIndex(0, y), end = begin + size_t(width);
-      if (values.clearColor) {
-        for (int t = 0; t < target.colorTargetCount(); ++t) {
-          auto& plane = target.color(t);
-          for (size_t i = begin; i < end; ++i)
-            for (int c = 0; c < 4; ++c)
-              if (values.colorMask[c]) plane[i][c] = values.color[c];
-        }
-      }
-      if (values.clearDepth && values.depthWriteMask && target.hasDepth())
-        std::fill(target.depth().begin() + long(begin), target.depth().begin() + long(end), depth);
-      if (values.clearStencil && target.hasStencil()) {
-        auto& s = target.stencil();
+  impl_->pool.parallelFor(size_t(target.height()), [&](size_t row) {
+    const int y = int(row);
+    const size_t begin = target.pixelIndex(0, y), end = begin + size_t(width);
+    if (values.clearColor) {
+      for (int t = 0; t < target.colorTargetCount(); ++t) {
+        auto& plane = target.color(t);
         for (size_t i = begin; i < end; ++i)
-          s[i] = uint8_t((s[i] & ~values.stencilWriteMask) | (values.stencil & values.stencilWriteMask));
+          for (int c = 0; c < 4; ++c)
+            if (values.colorMask[c]) plane[i][c] = values.color[c];
       }
-    });
+    }
+    if (values.clearDepth && values.depthWriteMask && target.hasDepth())
+      std::fill(target.depth().begin() + long(begin), target.depth().begin() + long(end), depth);
+    if (values.clearStencil && target.hasStencil()) {
+      auto& s = target.stencil();
+      for (size_t i = begin; i < end; ++i)
+        s[i] = uint8_t((s[i] & ~values.stencilWriteMask) | (values.stencil & values.stencilWriteMask));
+    }
   });
 }
 

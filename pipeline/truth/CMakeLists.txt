@@ -8,5 +8,5 @@ add_library(shadowlab_truth STATIC
 target_include_directories(shadowlab_truth PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadowlab_truth
   PUBLIC shadowlab_pipeline
-  PRIVATE embree TBB::tbb
+  PRIVATE embree
 )

@@ -2,7 +2,7 @@
 // occluders, crossings, area lights, mirror rays and ambient occlusion, all
 // from the G-buffer's surface point (ground_truth.h, embree_scene.h).
 //
-// Rows are traced in parallel by oneTBB inside an arena of options.threads;
+// Rows are traced in parallel on a WorkerPool of options.threads;
 // each pixel writes only its own outputs and draws its random numbers from
 // its own stream (sampling.h), so the bytes do not depend on the thread
 // count. Ray counts are summed per row, then over rows in order.
@@ -12,15 +12,10 @@
 #include <cmath>
 #include <limits>
 
-#include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include "pipeline/errors.h"
 #include "pipeline/truth/embree_scene.h"
 #include "pipeline/truth/sampling.h"
+#include "raster/worker_pool.h"
 
 namespace sl::truth {
 
@@ -258,24 +253,14 @@ TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::s
     }
   };
 
-  // Rows in parallel, inside an arena of the requested size. More threads
-  // than cores are allowed, as the rasterizer allows them (oneTBB caps its
-  // workers at the core count unless told otherwise).
-  std::unique_ptr<tbb::global_control> moreWorkers;
-  if (options.threads > tbb::info::default_concurrency()) {
-    moreWorkers = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                        size_t(options.threads));
-  }
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-      std::vector<RayHit> hits;
-      for (int y = rows.begin(); y < rows.end(); ++y) {
-        uint64_t rays = 0;
-        for (int x = 0; x < width; ++x) tracePixel(x, y, hits, rays);
-        raysPerRow[size_t(y)] = rays;
-      }
-    });
+  // Rows in parallel on a pool of the requested size (the rasterizer's kind,
+  // raster/worker_pool.h); each row writes only its own pixels.
+  raster::WorkerPool pool(options.threads);
+  pool.parallelFor(size_t(height), [&](size_t row) {
+    std::vector<RayHit> hits;
+    uint64_t rays = 0;
+    for (int x = 0; x < width; ++x) tracePixel(x, int(row), hits, rays);
+    raysPerRow[row] = rays;
   });
   for (const uint64_t rays : raysPerRow) truth.raysCast += rays;
   return truth;

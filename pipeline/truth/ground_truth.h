@@ -59,7 +59,7 @@ struct TruthOptions {
   bool reflections = false;   // trace the mirror ray of every covered pixel
   int aoSamples = 0;          // ambient-occlusion rays per pixel, 0 = off
   float aoDistance = 1.0f;    // world units
-  int threads = 0;            // 0: one per core (a oneTBB arena of this size)
+  int threads = 0;            // 0: one per core (raster::WorkerPool)
 };
 
 // Per-pixel truth, row 0 at the top, same size as the frame it was made for.
