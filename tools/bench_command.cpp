@@ -1,13 +1,14 @@
-// shadowlab bench: one pass, K timed frames after a warm-up, one JSON line.
-// A benchmark, never a test: the figures go to README, not to assertions.
+// shadowlab bench: one pass, or a whole frame of a technique, K timed
+// frames after a warm-up, one JSON line. A benchmark, never a test: the
+// figures go to README, not to assertions.
 #include <algorithm>
 #include <chrono>
-#include <thread>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
 #include "pipeline/passes.h"
+#include "raster/worker_pool.h"
 #include "tools/cli_common.h"
 #include "tools/commands.h"
 #include "techniques/unshadowed.h"
@@ -19,6 +20,8 @@ namespace {
 struct BenchFlags {
   ViewFlags view;
   std::string pass = "depth";
+  std::string technique;          // set: time technique->render instead of a pass
+  std::vector<std::string> sets;  // its parameters, KEY=VALUE
   int frames = 10;
 };
 
@@ -27,7 +30,17 @@ int runBench(const BenchFlags& flags) {
     throw UsageError("--pass: unknown pass '" + flags.pass + "' (depth or lambert)");
   }
   if (flags.frames < 1 || flags.frames > 100000) throw UsageError("--frames must be in [1, 100000]");
-  const Scene scene = loadScene(flags.view);
+  const Technique* technique = nullptr;
+  ParameterSet parameters;
+  if (!flags.technique.empty()) {
+    technique = findTechnique(flags.technique);
+    if (!technique) throw UsageError("unknown technique '" + flags.technique + "' (see 'shadowlab techniques')");
+    parameters = technique->parse(flags.sets);
+  } else if (!flags.sets.empty()) {
+    throw UsageError("--set needs --technique");
+  }
+  Scene scene = loadScene(flags.view);
+  if (technique) technique->prepareScene(scene, parameters);
   const FrameRequest request = makeRequest(scene, flags.view);
   RenderContext context({flags.view.threads, raster::kDefaultTileSize});
   raster::Rasterizer& rasterizer = context.rasterizer;
@@ -40,7 +53,9 @@ int runBench(const BenchFlags& flags) {
   depthState.depth.testEnabled = true;
   const UnshadowedTechnique lambert;
   auto runOnce = [&] {
-    if (flags.pass == "depth") {
+    if (technique) {
+      technique->render(context, request, parameters, frame);
+    } else if (flags.pass == "depth") {
       raster::Framebuffer& depthTarget = context.framebuffers.get("depth", {request.width, request.height, 0, true, false});
       rasterizer.clear(depthTarget, {});
       drawDepthOnly(rasterizer, depthTarget, items, clipFromWorld, depthState);
@@ -60,12 +75,13 @@ int runBench(const BenchFlags& flags) {
   const size_t n = sorted.size();
   const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
   const nlohmann::ordered_json line = {
-      {"pass", flags.pass},
+      {"pass", technique ? "frame" : flags.pass},
+      {"technique", technique ? technique->name() : ""},
       {"scene", flags.view.scenePath.empty() ? "default" : flags.view.scenePath},
       {"width", request.width},
       {"height", request.height},
       {"triangles", scene.triangleCount()},
-      {"threads", flags.view.threads > 0 ? flags.view.threads : int(std::thread::hardware_concurrency())},
+      {"threads", flags.view.threads > 0 ? flags.view.threads : raster::availableCores()},
       {"frames", flags.frames},
       {"median_ms", median},
       {"min_ms", sorted.front()},
@@ -80,10 +96,16 @@ int runBench(const BenchFlags& flags) {
 
 Run addBenchCommand(CLI::App& app) {
   auto flags = std::make_shared<BenchFlags>();
-  CLI::App* command = app.add_subcommand("bench", "time one pass over K frames and print one JSON line");
+  CLI::App* command = app.add_subcommand(
+      "bench", "time one pass, or a technique's whole frame, over K frames and print one JSON line");
   addViewFlags(*command, flags->view);
-  command->add_option("--pass", flags->pass, "depth (depth-only, as a shadow map) or lambert (the unshadowed camera pass)")
-      ->capture_default_str();
+  CLI::Option* pass =
+      command->add_option("--pass", flags->pass, "depth (depth-only, as a shadow map) or lambert (the unshadowed camera pass)")
+          ->capture_default_str();
+  command->add_option("--technique", flags->technique,
+                      "time a whole frame of this technique (see 'shadowlab techniques') instead of --pass")
+      ->excludes(pass);
+  command->add_option("--set", flags->sets, "technique parameter KEY=VALUE (repeatable)")->allow_extra_args(false);
   command->add_option("--frames", flags->frames, "timed frames after one warm-up")->capture_default_str();
   return [command, flags] { return command->parsed() ? runBench(*flags) : -1; };
 }

@@ -62,6 +62,8 @@ expect_error "debug pixel malformed" "$work/debug2.png" render --width 64 --heig
 expect_ok "bench depth" bench --pass depth --width 128 --height 128 --frames 2
 grep -q '"median_ms"' "$work/stdout" && grep -q '"pass":"depth"' "$work/stdout" && pass || fail "bench prints a JSON line"
 expect_ok "bench lambert" bench --pass lambert --width 64 --height 64 --frames 1
+expect_ok "bench technique" bench --technique pcf --set kernel=3 --width 64 --height 64 --frames 1
+grep -q '"pass":"frame","technique":"pcf"' "$work/stdout" && pass || fail "bench --technique names the technique"
 
 # --- Bad input ----------------------------------------------------------------
 out=$work/bad.png
@@ -97,6 +99,10 @@ echo '{"asset": {"version": "2.0"}, "meshes": [' >"$work/broken.gltf"
 expect_error "JSON syntax error" "$out" render "$work/broken.gltf" --out "$out"
 expect_error "bad bench pass" "" bench --pass nope
 expect_error "bad frame count" "" bench --frames 0
+expect_error "bench unknown technique" "" bench --technique nope
+expect_error "bench parameter without technique" "" bench --set kernel=3
+expect_error "bench technique and pass" "" bench --technique pcf --pass depth
+expect_error "bench bad parameter" "" bench --technique pcf --set kernel=4
 
 # Output equal to the input: refused, and the input is untouched.
 cp "$shared/scenes/box/Box.glb" "$work/box.glb"
