@@ -1,6 +1,7 @@
 // shadowlab sweep: the diff over a grid of technique parameter values, written
 // as DIR/sweep.csv, DIR/sweep.json and DIR/index.html (a Chart.js line chart of
 // every error class against the grid, the best point and its diff).
+#include <algorithm>
 #include <iostream>
 #include <set>
 
@@ -37,7 +38,8 @@ std::vector<report::ParameterRange> parseRanges(const SweepFlags& flags) {
     if (!declared)
       throw UsageError("--param: technique '" + flags.judge.technique + "' has no parameter '" + range.key +
                        "' (see 'shadowlab techniques'; '" + kTruthLightRadiusKey + "' sweeps the truth's area lights)");
-    if (range.key == kTruthLightRadiusKey && !(range.from >= 0.0 && range.to >= 0.0))
+    const bool negative = std::any_of(range.values.begin(), range.values.end(), [](double v) { return v < 0.0; });
+    if (range.key == kTruthLightRadiusKey && negative)
       throw UsageError("--param: light_radius must be >= 0");
     if (!seen.insert(range.key).second) throw UsageError("--param: '" + range.key + "' is swept twice");
     for (const std::string& set : flags.judge.sets)
@@ -51,6 +53,21 @@ std::string pointText(const std::vector<std::pair<std::string, double>>& values)
   std::string text;
   for (const auto& [key, value] : values) text += (text.empty() ? "" : " ") + key + "=" + report::parameterText(value);
   return text;
+}
+
+// The technique parameters of one grid point: --set, then the swept values
+// (the truth's light radius is not one of them).
+std::vector<std::string> pointSets(const SweepFlags& flags, const std::vector<std::pair<std::string, double>>& point) {
+  std::vector<std::string> sets = flags.judge.sets;
+  for (const auto& [key, value] : point)
+    if (key != kTruthLightRadiusKey) sets.push_back(key + "=" + report::parameterText(value));
+  return sets;
+}
+
+float pointLightRadius(const SweepFlags& flags, const std::vector<std::pair<std::string, double>>& point) {
+  for (const auto& [key, value] : point)
+    if (key == kTruthLightRadiusKey) return float(value);
+  return flags.judge.lightRadius;
 }
 
 int runSweep(const SweepFlags& flags) {
@@ -70,16 +87,8 @@ int runSweep(const SweepFlags& flags) {
   sweep.ranges = ranges;
   std::optional<report::DiffView> best;
   for (size_t i = 0; i < grid.size(); ++i) {
-    std::vector<std::string> sets = flags.judge.sets;
-    session.setLightRadius(flags.judge.lightRadius);
-    for (const auto& [key, value] : grid[i]) {
-      if (key == kTruthLightRadiusKey) {
-        session.setLightRadius(float(value));
-      } else {
-        sets.push_back(key + "=" + report::parameterText(value));
-      }
-    }
-    report::DiffView view = session.run(sets);
+    session.setLightRadius(pointLightRadius(flags, grid[i]));
+    report::DiffView view = session.run(pointSets(flags, grid[i]));
     if (!flags.quiet) {
       std::cerr << fmt::format("shadowlab: sweep {}/{} {}: {} false pixels ({:.3f} %){}\n", i + 1, grid.size(),
                                pointText(grid[i]), view.metrics.counts.falseTotal(), view.metrics.counts.falsePercent(),
@@ -108,7 +117,7 @@ Run addSweepCommand(CLI::App& app) {
   auto flags = std::make_shared<SweepFlags>();
   CLI::App* command = app.add_subcommand("sweep", "run the diff over a grid of technique parameters; chart the errors");
   addJudgeFlags(*command, flags->judge);
-  command->add_option("--param", flags->params, "swept parameter KEY=FROM:TO:STEPS (STEPS >= 2 values, repeatable)")
+  command->add_option("--param", flags->params, "swept parameter KEY=FROM:TO:STEPS (STEPS >= 2 even steps) or KEY=V1,V2,... (repeatable)")
       ->required()
       ->allow_extra_args(false);
   command->add_flag("--quiet", flags->quiet, "no progress lines or scene notes on stderr");

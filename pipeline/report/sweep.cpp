@@ -22,23 +22,38 @@ double parseNumber(const std::string& text, const std::string& whole) {
 
 ParameterRange parseParameterRange(const std::string& text) {
   const size_t eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--param '" + text + "' is not KEY=FROM:TO:STEPS");
+  const std::string form = "is not KEY=FROM:TO:STEPS or KEY=V1,V2,...";
+  if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--param '" + text + "' " + form);
+  ParameterRange r;
+  r.key = text.substr(0, eq);
   const std::string range = text.substr(eq + 1);
+  if (range.find(',') != std::string::npos) {
+    // The list form: every value as given.
+    for (size_t begin = 0;;) {
+      const size_t comma = range.find(',', begin);
+      const double value = parseNumber(range.substr(begin, comma - begin), text);
+      for (const double earlier : r.values)
+        if (earlier == value) throw std::invalid_argument("--param '" + text + "': " + parameterText(value) + " is listed twice");
+      r.values.push_back(value);
+      if (comma == std::string::npos) break;
+      begin = comma + 1;
+    }
+    if (r.values.size() > 10000) throw std::invalid_argument("--param '" + text + "': more than 10000 values");
+    return r;
+  }
   const size_t first = range.find(':');
   const size_t second = first == std::string::npos ? first : range.find(':', first + 1);
   if (second == std::string::npos || range.find(':', second + 1) != std::string::npos)
-    throw std::invalid_argument("--param '" + text + "' is not KEY=FROM:TO:STEPS");
-  ParameterRange r;
-  r.key = text.substr(0, eq);
-  r.from = parseNumber(range.substr(0, first), text);
-  r.to = parseNumber(range.substr(first + 1, second - first - 1), text);
+    throw std::invalid_argument("--param '" + text + "' " + form);
+  const double from = parseNumber(range.substr(0, first), text);
+  const double to = parseNumber(range.substr(first + 1, second - first - 1), text);
   const std::string steps = range.substr(second + 1);
   int count = 0;
   const auto [end, error] = std::from_chars(steps.data(), steps.data() + steps.size(), count);
   if (steps.empty() || error != std::errc() || end != steps.data() + steps.size() || count < 2 || count > 10000)
     throw std::invalid_argument("--param '" + text + "': STEPS must be an integer in [2, 10000]");
-  r.steps = count;
-  if (r.from == r.to) throw std::invalid_argument("--param '" + text + "': FROM equals TO");
+  if (from == to) throw std::invalid_argument("--param '" + text + "': FROM equals TO");
+  for (int i = 0; i < count; ++i) r.values.push_back(from + (to - from) * double(i) / double(count - 1));
   return r;
 }
 
@@ -51,7 +66,7 @@ std::vector<std::vector<std::pair<std::string, double>>> sweepGrid(const std::ve
                                                                    size_t maxPoints) {
   size_t total = 1;
   for (const ParameterRange& r : ranges) {
-    total *= size_t(r.steps);
+    total *= size_t(r.steps());
     if (total > maxPoints) throw std::invalid_argument(fmt::format("the sweep has more than {} points", maxPoints));
   }
   std::vector<std::vector<std::pair<std::string, double>>> grid;
@@ -61,8 +76,8 @@ std::vector<std::vector<std::pair<std::string, double>>> sweepGrid(const std::ve
     std::vector<std::pair<std::string, double>> point(ranges.size());
     size_t rest = index;
     for (size_t k = ranges.size(); k-- > 0;) {
-      const int i = int(rest % size_t(ranges[k].steps));
-      rest /= size_t(ranges[k].steps);
+      const int i = int(rest % size_t(ranges[k].steps()));
+      rest /= size_t(ranges[k].steps());
       point[k] = {ranges[k].key, ranges[k].value(i)};
     }
     grid.push_back(std::move(point));
@@ -101,7 +116,11 @@ nlohmann::ordered_json sweepJson(const Sweep& sweep) {
   Json j;
   Json ranges = Json::array();
   for (const ParameterRange& r : sweep.ranges)
-    ranges.push_back(Json{{"key", r.key}, {"from", r.from}, {"to", r.to}, {"steps", r.steps}});
+    ranges.push_back(Json{{"key", r.key},
+                          {"from", r.values.front()},
+                          {"to", r.values.back()},
+                          {"steps", r.steps()},
+                          {"values", r.values}});
   j["parameters"] = ranges;
   Json points = Json::array();
   for (const SweepPoint& point : sweep.points) {

@@ -12,15 +12,18 @@
 
 namespace sl::report {
 
-// KEY=FROM:TO:STEPS: STEPS values evenly spaced from FROM to TO, both included.
+// The values one parameter takes, in order: KEY=FROM:TO:STEPS gives STEPS
+// values evenly spaced from FROM to TO, both included; KEY=V1,V2,... gives
+// those values (map sizes 512,1024,...,8192, which even steps cannot give).
 struct ParameterRange {
   std::string key;
-  double from = 0.0, to = 0.0;
-  int steps = 2;  // >= 2
-  double value(int i) const { return from + (to - from) * double(i) / double(steps - 1); }
+  std::vector<double> values;  // >= 2, all different
+  int steps() const { return int(values.size()); }
+  double value(int i) const { return values[size_t(i)]; }
 };
-// Parses "KEY=FROM:TO:STEPS"; throws std::invalid_argument naming the problem
-// (missing parts, non-numbers, STEPS < 2 or > 10000, FROM == TO).
+// Parses "KEY=FROM:TO:STEPS" or "KEY=V1,V2,..."; throws std::invalid_argument
+// naming the problem (missing parts, non-numbers, fewer than 2 or more than
+// 10000 values, FROM == TO, a value listed twice).
 ParameterRange parseParameterRange(const std::string& text);
 // A value as the text given to --set (shortest round-trip form: 1024, 0.25).
 std::string parameterText(double value);

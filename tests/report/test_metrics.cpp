@@ -81,16 +81,29 @@ TEST(Metrics, Verdict) {
 TEST(Sweep, ParsesRanges) {
   const ParameterRange r = parseParameterRange("offset_units=-8:0:5");
   EXPECT_EQ(r.key, "offset_units");
-  EXPECT_EQ(r.steps, 5);
+  EXPECT_EQ(r.steps(), 5);
   EXPECT_EQ(parameterText(r.value(0)), "-8");
   EXPECT_EQ(parameterText(r.value(1)), "-6");
   EXPECT_EQ(parameterText(r.value(4)), "0");
   EXPECT_EQ(parameterText(0.25), "0.25");
   EXPECT_EQ(parameterText(1024.0), "1024");
   for (const char* bad : {"offset_units", "=1:2:3", "k=1:2", "k=1:2:3:4", "k=a:2:3", "k=1:2:1", "k=1:2:x", "k=1:1:3",
-                          "k=1:inf:3", "k=1:2:3.5"}) {
+                          "k=1:inf:3", "k=1:2:3.5", "k=1,", "k=,2", "k=1,,2", "k=1,x", "k=1,2,1", "k=1,nan"}) {
     EXPECT_THROW(parseParameterRange(bad), std::invalid_argument) << bad;
   }
+}
+
+TEST(Sweep, ParsesValueLists) {
+  const ParameterRange sizes = parseParameterRange("size=512,1024,2048,4096,8192");
+  EXPECT_EQ(sizes.key, "size");
+  EXPECT_EQ(sizes.values, (std::vector<double>{512, 1024, 2048, 4096, 8192}));
+  // In the order given, not sorted.
+  EXPECT_EQ(parseParameterRange("k=3,-1.5").values, (std::vector<double>{3, -1.5}));
+  const auto grid = sweepGrid({sizes, parseParameterRange("b=0:1:2")});
+  ASSERT_EQ(grid.size(), 10u);
+  EXPECT_EQ(grid[2][0].second, 1024.0);
+  EXPECT_EQ(grid[3][0].second, 1024.0);
+  EXPECT_EQ(grid[3][1].second, 1.0);
 }
 
 TEST(Sweep, GridFirstRangeSlowest) {

@@ -198,7 +198,8 @@ expect_error "sweep unknown technique" "$work/rep" sweep --technique nope --para
 expect_error "sweep unknown parameter" "$work/rep" sweep --technique planar-shadow --param nope=0:1:2 --report "$work/rep"
 expect_error "sweep technique without parameters" "$work/rep" sweep --technique unshadowed --param a=0:1:2 \
   --report "$work/rep"
-for range in "offset_units=0:1:1" "offset_units=0:1" "offset_units=a:1:3" "offset_units=1:1:3" "offset_units"; do
+for range in "offset_units=0:1:1" "offset_units=0:1" "offset_units=a:1:3" "offset_units=1:1:3" "offset_units" \
+             "offset_units=1" "offset_units=1,1" "offset_units=1,,2"; do
   expect_error "sweep bad range $range" "$work/rep" sweep --technique planar-shadow --param "$range" --report "$work/rep"
 done
 expect_error "sweep parameter swept twice" "$work/rep" sweep --technique planar-shadow --param offset_units=0:1:2 \
@@ -207,6 +208,10 @@ expect_error "sweep parameter also set" "$work/rep" sweep --technique planar-sha
   --set offset_units=3 --report "$work/rep"
 expect_error "sweep missing report parent" "$work/none/rep" sweep --technique planar-shadow \
   --param offset_units=0:1:2 --report "$work/none/rep"
+expect_ok "sweep value list" sweep --technique shadow-map --param size=64,256 --width 48 --height 27 --quiet \
+  --report "$work/sweep-list"
+grep -q '"values": \[' "$work/sweep-list/sweep.json" && grep -q '^256,' "$work/sweep-list/sweep.csv" \
+  && pass || fail "sweep over a value list"
 expect_error "sweep missing --param" "$work/rep" sweep --technique planar-shadow --report "$work/rep"
 SHADOWLAB_CHARTJS=$work/no-chart.js expect_error "sweep without Chart.js" "$work/rep" sweep --technique planar-shadow \
   --param offset_units=0:1:2 --width 32 --height 32 --report "$work/rep"
