@@ -2,9 +2,8 @@
 # The shadow-map study: on the default scene and on the zdm2 arena, judged
 # for the sun, the compare page of every shadow-map technique, then for each
 # technique a sweep of constant_bias and of slope_bias (each with the other
-# biases, and offset_units, at 0) and diffs at the map sizes 512 to 8192 (at
-# the default biases; powers of two, which `shadowlab sweep`'s linear steps
-# cannot give), each only where the technique has the parameter. Writes OUT_DIR/index.html
+# biases, and offset_units, at 0) and one of the map size from 512 to 8192
+# (at the default biases), each only where the technique has the parameter. Writes OUT_DIR/index.html
 # linking every report and OUT_DIR/summary.txt (the best point of each sweep,
 # the false percentage at each size).
 #   usage: tools/shadow_map_study.sh [OUT_DIR]   (default out/shadow-maps in the checkout)
@@ -46,6 +45,27 @@ has_parameter() {  # technique key
     <<<"$catalogue"
 }
 
+# Sets `accepted` to the sizes of STUDY_SIZES a technique takes
+# (cube-shadow-map's six faces stop at 4096): each tried once on a tiny frame
+# of the default scene, a refusal noted in the summary.
+declare -A accepted_cache=()
+accepted_sizes() {  # technique
+  if [[ -z ${accepted_cache[$1]:-} ]]; then
+    local list="" size
+    for size in $sizes; do
+      if "$shadowlab" render --technique "$1" --set "size=$size" --width 8 --height 8 --out "$out/.probe.png" \
+        >/dev/null 2>&1; then
+        list+="$size "
+      else
+        printf '%-26s size %s refused\n' "$1" "$size" >>"$summary"
+      fi
+    done
+    rm -f "$out/.probe.png"
+    accepted_cache[$1]=$list
+  fi
+  read -ra accepted <<<"${accepted_cache[$1]}"
+}
+
 links=()
 summary="$out/summary.txt"
 printf 'shadow-map study, %s x %s, judged for the sun\n' "$width" "$height" >"$summary"
@@ -79,23 +99,18 @@ for scene in "${scenes[@]}"; do
       links+=("$report|$scene: $technique over $key $range")
     done
 
-    # Step 3: the map sizes, one diff each.
+    # Step 3: one sweep over the map sizes (a value list: powers of two), of
+    # the sizes the technique takes.
     has_parameter "$technique" size || continue
-    figures=""
-    for size in $sizes; do
-      report="$scene-$technique-size-$size"
-      # A size the technique refuses (cube-shadow-map's six faces stop at 4096) is noted, not fatal.
-      if ! error=$("$shadowlab" diff "${flags[@]}" --technique "$technique" --set "size=$size" \
-        --report "$out/$report" 2>&1 >/dev/null); then
-        figures+=" $size:refused"
-        printf '%-26s size %s refused: %s\n' "$technique" "$size" "$(tail -1 <<<"$error")" >>"$summary"
-        continue
-      fi
-      percent=$(grep -o '"false_percent": [0-9.e+-]*' "$out/$report/metrics.json" | head -1 | grep -o '[0-9.e+-]*$')
-      figures+=$(printf ' %s:%.3f%%' "$size" "$percent")
-      links+=("$report|$scene: $technique at size $size")
-    done
+    accepted_sizes "$technique"
+    (( ${#accepted[@]} >= 2 )) || continue
+    report="$scene-$technique-size"
+    "$shadowlab" sweep "${flags[@]}" --technique "$technique" --param "size=$(IFS=,; echo "${accepted[*]}")" \
+      --quiet --report "$out/$report" >/dev/null
+    # sweep.csv: the size first, false_percent the 13th column.
+    figures=$(awk -F, 'NR > 1 { printf " %s:%.3f%%", $1, $13 }' "$out/$report/sweep.csv")
     printf '%-26s %-14s false at size%s\n' "$technique" size "$figures" >>"$summary"
+    links+=("$report|$scene: $technique over map size ${accepted[*]}")
   done
 done
 
