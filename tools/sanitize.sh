@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
 # Builds everything with AddressSanitizer and UndefinedBehaviorSanitizer in
-# build-sanitize/ and runs the whole test suite there.
+# build-sanitize/ and runs the test suite there, all but two shell-driven
+# tests: the determinism gate (every technique rendered eight times on two
+# scenes: over 15 minutes under ASan, and it checks bytes, not memory) and
+# hostile_cli (the hostile corpus once more through the command line: 13
+# minutes; the corpus itself runs in-process in test_hostile, and the command
+# line's paths in cli_end_to_end). Both run in the normal build.
 #   usage: tools/sanitize.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,4 +18,4 @@ cmake --build build-sanitize -j"$jobs"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export SHADOWLAB_NO_MEMORY_LIMIT=1  # ASan reserves terabytes of address space
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
+ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E '^(determinism_gate|hostile_cli)$'

@@ -161,7 +161,14 @@ RTCRay makeRay(const glm::vec3& org, const glm::vec3& dir, float tnear, float tf
 
 EmbreeScene::EmbreeScene(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   // Device and scene.
+#if defined(__SANITIZE_THREAD__)
+  // Under ThreadSanitizer (tools/tsan.sh) Embree builds its BVH on the
+  // calling thread: its own oneTBB workers are not instrumented, so TSan
+  // would take their reads of what this thread wrote for races.
+  impl_->device = rtcNewDevice("threads=1");
+#else
   impl_->device = rtcNewDevice(nullptr);
+#endif
   if (!impl_->device) throw InputError("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
