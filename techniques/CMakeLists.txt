@@ -15,6 +15,7 @@ add_library(shadowlab_techniques STATIC
   cascaded_shadow_map.cpp
   cascade_measure.cpp
   raytraced_shadow.cpp
+  shadow_volumes/volume_geometry.cpp shadow_volumes/shadow_volume.cpp
 )
 target_include_directories(shadowlab_techniques PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadowlab_techniques PUBLIC shadowlab_pipeline shadowlab_raster shadowlab_truth)

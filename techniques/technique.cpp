@@ -13,6 +13,7 @@
 #include "techniques/raytraced_shadow.h"
 #include "techniques/second_depth_shadow_map.h"
 #include "techniques/shadow_map.h"
+#include "techniques/shadow_volumes/shadow_volume.h"
 #include "techniques/unshadowed.h"
 
 namespace sl {
@@ -72,6 +73,7 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<PcfTechnique>());
     all.push_back(std::make_unique<CubeShadowMapTechnique>());
     all.push_back(std::make_unique<CascadedShadowMapTechnique>());
+    all.push_back(std::make_unique<ShadowVolumeTechnique>());
     all.push_back(std::make_unique<RaytracedShadowTechnique>());
     return all;
   }();

@@ -1,0 +1,70 @@
+// shadow-volume: stencil shadow volumes (Crow 1977; Heidmann 1991 for the
+// stencil counting; z-fail: Bilodeau and Songy 1999, Carmack 2000; the
+// counting method for open and non-manifold meshes: Bergeron 1986), as the
+// lecture describes them ("Shadow Volumes", "Z-fail", "Merging shadow
+// volumes"). Volume geometry: techniques/shadow_volumes/volume_geometry.h.
+//
+// Passes, per light (every light is shadowed; volumes ignore a spot light's
+// cone and a light's range, which the shading applies):
+//   1. The camera's G-buffer with depth (the "ambient pass"), once.
+//   2. Stencil clear: 0, or for z-pass with eye_correction=1 the number of
+//      volumes that contain the eye (computed on the CPU), modulo 256.
+//   3. Stencil pass into the G-buffer's depth/stencil: depth test LESS on,
+//      depth and colour writes off, no culling, depth clamp on (no far
+//      clipping, depth clamped to [0, 1]: the volumes reach infinity) with
+//      user clip plane 0 at the near plane (depth clamp also drops near
+//      clipping, and cutting at w > 0 instead loses w's sign to rounding),
+//      one draw of every side quad through the separate front/back state:
+//        zpass  front faces INCR_WRAP, back faces DECR_WRAP on depth pass
+//        zfail  back faces INCR_WRAP, front faces DECR_WRAP on depth fail
+//      then the caps in the same state: z-fail the light and dark caps,
+//      z-pass the light caps alone (a caster the G-buffer culls, single-sided
+//      and seen from behind, lets the eye ray into its volume through its
+//      light cap). A light cap at the pixels of its own triangle counts as
+//      behind the surface (a second z-fail draw with depth test NEVER; the
+//      depth test cannot tell equal depths apart through clipping rounding):
+//      the pixel's own triangle is no occluder, as in the truth.
+//   4. Visibility 1 where the stencil is 0, 0 elsewhere (a nonzero count is
+//      shadow in every mode), then the shared Lambert shading and blended
+//      surfaces.
+// z-pass counts from the near plane: the eye correction (volumes holding the
+// eye point) is exact unless a volume face passes between the eye and the
+// near plane.
+// Frame::stencil holds light 0's stencil: the light the Embree truth counts
+// crossings for (pipeline/truth/ground_truth.h). Expected counts per volume
+// mode for `shadowlab diff --stencil-count`: triangles and silhouette
+// "closed" (light-facing crossings), general "triangles" (every crossing).
+//
+// Parameters (units):
+//   counting          zpass or zfail (default zfail)
+//   volume            triangles, silhouette or general (default general)
+//   eye_correction    0 or 1: zpass offsets the stencil clear by the volumes
+//                     containing the eye (default 1; 0 shows the error)
+// Expected artifacts: count errors of one along mesh edges, where a volume
+// face passes through the very surface and the rasterizer and the truth
+// decide the touching pixel differently (also where an eye ray grazes an
+// edge shared by several volume faces); silhouette volumes are wrong on
+// open and non-manifold meshes (missing or unclosed volumes); z-pass without
+// the correction inverts the shadow where the eye is inside volumes;
+// alpha-masked texels cast the whole triangle's shadow (the truth lets
+// light through them). Frame::shadowCaster is not filled.
+#pragma once
+
+#include "techniques/technique.h"
+
+namespace sl {
+
+class ShadowVolumeTechnique : public Technique {
+ public:
+  std::string_view name() const override { return "shadow-volume"; }
+  std::string_view summary() const override {
+    return "stencil shadow volumes, z-pass or z-fail, from every light-facing triangle, silhouette edges, or "
+           "Bergeron's edge counters for open meshes";
+  }
+  std::vector<TechniqueParameter> parameters() const override;
+  using Technique::render;
+  void render(RenderContext& context, const FrameRequest& request, const ParameterSet& parameters,
+              Frame& frame) const override;
+};
+
+}  // namespace sl

@@ -1,0 +1,438 @@
+// shadow-volume: the volume geometry counted by hand on tiny meshes (a
+// closed cube, an open quad, a non-manifold fan), then the technique against
+// the Embree truth, count for count: z-pass and z-fail, the eye inside a
+// volume, and open and non-manifold meshes where silhouette volumes fail.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/errors.h"
+#include "pipeline/report/classify.h"
+#include "pipeline/truth/ground_truth.h"
+#include "square_occluder_scene.h"
+#include "technique_test_util.h"
+#include "techniques/shadow_volumes/volume_geometry.h"
+
+namespace sl {
+namespace {
+
+using volumes::Facing;
+using volumes::VolumeMode;
+
+// ---- Tiny meshes ------------------------------------------------------------------
+
+// The unit cube [0, 1]^3 as 12 counter-clockwise triangles over 24 vertices
+// (4 per face, as flat-shaded meshes store it): welding must find the 8 corners.
+MeshInstance unitCube() {
+  MeshInstance cube;
+  test::square_occluder_detail::addBox(cube, glm::vec3(0.0f), glm::vec3(1.0f));
+  return cube;
+}
+
+// Two triangles over the square [0, 1]^2 at height y, facing +y.
+MeshInstance openQuad(float y) {
+  MeshInstance quad;
+  test::square_occluder_detail::addQuad(quad, {{{0, y, 0}, {1, y, 0}, {1, y, 1}, {0, y, 1}}}, {0, 1, 0});
+  return quad;
+}
+
+// Three triangles sharing the edge (0,0,0)-(0,0,1), each running it from
+// (0,0,0) to (0,0,1), their third vertices at these angles about the z axis.
+MeshInstance fan(std::initializer_list<float> anglesDegrees) {
+  MeshInstance mesh;
+  mesh.positions = {{0, 0, 0}, {0, 0, 1}};
+  for (float angle : anglesDegrees) {
+    const float radians = glm::radians(angle);
+    mesh.indices.insert(mesh.indices.end(), {0, 1, uint32_t(mesh.positions.size())});
+    mesh.positions.emplace_back(std::cos(radians), std::sin(radians), 0.0f);
+  }
+  mesh.normals.assign(mesh.positions.size(), glm::vec3(0, 0, 1));
+  return mesh;
+}
+
+volumes::WeldedMesh welded(const MeshInstance& mesh) { return volumes::weldMesh(mesh.positions, mesh.indices); }
+
+volumes::ExtrusionLight sunTowards(const glm::dvec3& towardsLight) {
+  volumes::ExtrusionLight light;
+  light.directional = true;
+  light.direction = -glm::normalize(towardsLight);
+  return light;
+}
+
+int64_t quadsDrawn(const std::vector<volumes::SideQuad>& quads) {
+  int64_t total = 0;
+  for (const volumes::SideQuad& q : quads) total += q.multiplicity;
+  return total;
+}
+
+std::vector<volumes::SideQuad> quadsOf(const MeshInstance& mesh, const volumes::ExtrusionLight& light, VolumeMode mode) {
+  const volumes::WeldedMesh w = welded(mesh);
+  return volumes::sideQuads(w, volumes::triangleFacings(w, light), mode);
+}
+
+// ---- Geometry, by hand ------------------------------------------------------------
+
+TEST(ShadowVolumeGeometry, WeldingFindsTheCubesEightCorners) {
+  const volumes::WeldedMesh cube = welded(unitCube());
+  EXPECT_EQ(cube.positions.size(), 8u);
+  EXPECT_EQ(cube.triangles.size(), 12u);
+}
+
+// Light towards (1, 2, 3): faces +x, +y, +z (6 triangles) face it. The
+// silhouette is the hexagon of edges between a lit and an unlit face.
+TEST(ShadowVolumeGeometry, ClosedCubeQuadCounts) {
+  const volumes::ExtrusionLight light = sunTowards({1, 2, 3});
+  const MeshInstance cube = unitCube();
+  // Per triangle: 6 lit triangles x 3 edges.
+  EXPECT_EQ(quadsDrawn(quadsOf(cube, light, VolumeMode::Triangles)), 18);
+  // Silhouette: the 6 hexagon edges, once each.
+  const auto silhouette = quadsOf(cube, light, VolumeMode::Silhouette);
+  EXPECT_EQ(silhouette.size(), 6u);
+  EXPECT_EQ(quadsDrawn(silhouette), 6);
+  // General: the same 6 edges, each with counter 2 (Bergeron); interior
+  // edges (lit-lit, unlit-unlit and the face diagonals) cancel to 0.
+  const auto general = quadsOf(cube, light, VolumeMode::General);
+  ASSERT_EQ(general.size(), 6u);
+  for (const volumes::SideQuad& q : general) EXPECT_EQ(q.multiplicity, 2);
+  // Each general quad runs its edge the way the silhouette's lit triangle does.
+  for (const volumes::SideQuad& q : general) {
+    EXPECT_NE(std::find(silhouette.begin(), silhouette.end(), volumes::SideQuad{q.from, q.to, 1}), silhouette.end());
+  }
+}
+
+TEST(ShadowVolumeGeometry, OpenQuadQuadCounts) {
+  const volumes::ExtrusionLight fromAbove = sunTowards({0.2, 1, 0.1}), fromBelow = sunTowards({0.2, -1, 0.1});
+  const MeshInstance quad = openQuad(0.0f);
+  // Facing the light: 2 x 3 per triangle; silhouette and general keep the
+  // 4 open edges (counter 1), the diagonal (two lit triangles) cancels.
+  EXPECT_EQ(quadsDrawn(quadsOf(quad, fromAbove, VolumeMode::Triangles)), 6);
+  EXPECT_EQ(quadsDrawn(quadsOf(quad, fromAbove, VolumeMode::Silhouette)), 4);
+  const auto lit = quadsOf(quad, fromAbove, VolumeMode::General);
+  EXPECT_EQ(lit.size(), 4u);
+  EXPECT_EQ(quadsDrawn(lit), 4);
+  // Facing away: only the general method makes a volume (the quad, reversed).
+  EXPECT_EQ(quadsDrawn(quadsOf(quad, fromBelow, VolumeMode::Triangles)), 0);
+  EXPECT_EQ(quadsDrawn(quadsOf(quad, fromBelow, VolumeMode::Silhouette)), 0);
+  const auto away = quadsOf(quad, fromBelow, VolumeMode::General);
+  EXPECT_EQ(quadsDrawn(away), 4);
+  // Reversed: each edge runs opposite to the lit case.
+  for (const volumes::SideQuad& q : away) {
+    EXPECT_NE(std::find(lit.begin(), lit.end(), volumes::SideQuad{q.to, q.from, 1}), lit.end());
+  }
+}
+
+// A fin at angle a about z has the normal (-sin a, cos a, 0): it faces a
+// light towards +y when cos a > 0.
+TEST(ShadowVolumeGeometry, NonManifoldFanCounters) {
+  const volumes::ExtrusionLight light = sunTowards({0, 1, 0});
+  // All three fins face the light and run the shared edge alike: counter 3.
+  {
+    const auto quads = quadsOf(fan({-60, 0, 60}), light, VolumeMode::General);
+    ASSERT_EQ(quads.size(), 7u);  // the shared edge and 6 open edges
+    EXPECT_EQ(quads.front().multiplicity, 3);  // the shared edge is met first
+    EXPECT_EQ((std::array<uint32_t, 2>{quads.front().from, quads.front().to}), (std::array<uint32_t, 2>{0, 1}));
+    EXPECT_EQ(quadsDrawn(quads), 9);
+    // Silhouette: the shared edge has three lit triangles: no quad, the
+    // volumes stay open there.
+    EXPECT_EQ(quadsDrawn(quadsOf(fan({-60, 0, 60}), light, VolumeMode::Silhouette)), 6);
+  }
+  // One fin lit (0 degrees), two away (120, 240): +1 - 1 - 1 = -1, drawn
+  // once from (0,0,1) to (0,0,0).
+  {
+    const MeshInstance mixed = fan({0, 120, 240});
+    const volumes::WeldedMesh w = welded(mixed);
+    const std::vector<Facing> facings = volumes::triangleFacings(w, light);
+    EXPECT_EQ(facings, (std::vector<Facing>{Facing::Light, Facing::Away, Facing::Away}));
+    const auto quads = volumes::sideQuads(w, facings, VolumeMode::General);
+    ASSERT_EQ(quads.size(), 7u);
+    EXPECT_EQ(quads.front(), (volumes::SideQuad{1, 0, 1}));
+    EXPECT_EQ(quadsDrawn(quads), 7);
+    // Silhouette: the lit fin's three edges (one lit triangle each); the
+    // unlit fins cast nothing.
+    const auto silhouette = quadsOf(mixed, light, VolumeMode::Silhouette);
+    EXPECT_EQ(quadsDrawn(silhouette), 3);
+    EXPECT_EQ(silhouette.front(), (volumes::SideQuad{0, 1, 1}));
+    EXPECT_EQ(quadsDrawn(quadsOf(mixed, light, VolumeMode::Triangles)), 3);
+  }
+}
+
+// The drawable geometry: vertex counts, and caps only when asked.
+TEST(ShadowVolumeGeometry, DrawableGeometryOfTheCube) {
+  const volumes::WeldedMesh cube = welded(unitCube());
+  volumes::ExtrusionLight lamp;
+  lamp.position = {3.0, 4.0, 5.0};
+  volumes::VolumeGeometry zpass, zfail;
+  volumes::appendVolume(cube, 0, lamp, VolumeMode::Silhouette, volumes::Caps::None, zpass);
+  volumes::appendVolume(cube, 0, lamp, VolumeMode::Silhouette, volumes::Caps::LightAndDark, zfail);
+  // 8 corners and their 8 extrusions (w = 0, pointing away from the lamp).
+  ASSERT_EQ(zpass.vertices.size(), 16u);
+  for (size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(zpass.vertices[i].w, 1.0f);
+    EXPECT_EQ(zpass.vertices[8 + i].w, 0.0f);
+    const glm::vec3 away = glm::vec3(zpass.vertices[i]) - glm::vec3(lamp.position);
+    EXPECT_EQ(glm::vec3(zpass.vertices[8 + i]), away);
+  }
+  EXPECT_EQ(zpass.sideQuadCount, 6);       // the lamp sees three faces: a hexagon
+  EXPECT_EQ(zpass.sides.size(), 6u * 6u);  // two triangles per quad
+  EXPECT_TRUE(zpass.caps.empty());
+  EXPECT_EQ(zfail.caps.size(), 6u * 2u * 3u);  // 6 lit triangles, light and dark cap each
+  // A directional light: one vertex at infinity, one triangle per quad, no dark cap.
+  volumes::VolumeGeometry sun;
+  volumes::appendVolume(cube, 0, sunTowards({1, 2, 3}), VolumeMode::General, volumes::Caps::LightAndDark, sun);
+  EXPECT_EQ(sun.vertices.size(), 9u);
+  EXPECT_EQ(sun.sides.size(), 12u * 3u);
+  EXPECT_EQ(sun.caps.size(), 12u * 3u);
+}
+
+// Side quads face out of their volume: the lit triangle's quads seen from
+// outside the prism are counter-clockwise.
+TEST(ShadowVolumeGeometry, SideQuadsFaceOutOfTheVolume) {
+  const volumes::WeldedMesh quad = welded(openQuad(1.0f));
+  volumes::ExtrusionLight lamp;
+  lamp.position = {0.5, 3.0, 0.5};
+  volumes::VolumeGeometry geometry;
+  volumes::appendVolume(quad, 0, lamp, VolumeMode::General, volumes::Caps::None, geometry);
+  ASSERT_EQ(geometry.sides.size(), 4u * 6u);
+  const glm::dvec3 inside(0.5, 0.5, 0.5);  // below the quad, in its shadow
+  for (size_t t = 0; t < geometry.sides.size(); t += 3) {
+    // Triangles (a, a', b') and (a, b', b): a' and b' are directions.
+    const glm::dvec4 a(geometry.vertices[geometry.sides[t]]), b(geometry.vertices[geometry.sides[t + 1]]),
+        c(geometry.vertices[geometry.sides[t + 2]]);
+    const glm::dvec3 pa(a), pb = b.w == 0.0 ? pa + glm::dvec3(b) : glm::dvec3(b),
+                     pc = c.w == 0.0 ? pa + glm::dvec3(c) : glm::dvec3(c);
+    const glm::dvec3 normal = glm::cross(pb - pa, pc - pa);
+    if (glm::length(normal) == 0.0) continue;
+    EXPECT_LT(glm::dot(normal, inside - pa), 0.0) << "triangle " << t / 3;
+  }
+}
+
+TEST(ShadowVolumeGeometry, VolumesContainingAPoint) {
+  const volumes::WeldedMesh cube = welded(unitCube());
+  const volumes::ExtrusionLight light = sunTowards({0.1, 1, 0.2});
+  const glm::dvec3 below(0.5, -2.0, 0.5), beside(3.0, 0.5, 0.5);
+  // Below the cube: one closed volume, or two triangles (top and bottom).
+  EXPECT_EQ(volumes::volumesContaining(cube, light, VolumeMode::Silhouette, below), 1);
+  EXPECT_EQ(volumes::volumesContaining(cube, light, VolumeMode::Triangles, below), 1);
+  EXPECT_EQ(volumes::volumesContaining(cube, light, VolumeMode::General, below), 2);
+  EXPECT_EQ(volumes::volumesContaining(cube, light, VolumeMode::General, beside), 0);
+}
+
+TEST(ShadowVolumeGeometry, RefusesAnUnknownMode) {
+  EXPECT_THROW(volumes::volumeModeFromName("silhouettes"), InputError);
+}
+
+
+// ---- The technique against the truth ----------------------------------------------
+
+struct Judged {
+  report::ClassCounts counts;
+  int64_t stencilErrors = 0;
+  Frame frame;
+};
+
+// Renders shadow-volume at 160 x 100 and judges light `light`, with the
+// stencil (light 0's) checked against `expected`.
+Judged judge(const Scene& scene, const std::vector<std::string>& sets, int light, report::ExpectedStencil expected,
+             const Camera* camera = nullptr) {
+  const Technique* technique = findTechnique("shadow-volume");
+  FrameRequest request = test::smallRequest(scene, 160, 100);
+  if (camera) request.camera = *camera;
+  RenderContext context({2, 32});
+  Judged judged;
+  judged.frame = technique->render(context, request, technique->parse(sets));
+  const truth::GroundTruth groundTruth(scene);
+  const truth::TruthFrame truth = groundTruth.compute(judged.frame, request.camera, request.lights, {});
+  report::ClassifyOptions options;
+  options.light = light;
+  options.contactDistance = report::contactDistanceFor(scene);
+  options.expectedStencil = std::move(expected);
+  const report::Classification c = report::classify(judged.frame, truth, request.lights, options);
+  judged.counts = c.counts;
+  judged.stencilErrors = c.stencilCountErrors;
+  return judged;
+}
+
+std::vector<std::string> settings(const char* counting, const char* volume, const char* eyeCorrection = "1") {
+  return {std::string("counting=") + counting, std::string("volume=") + volume,
+          std::string("eye_correction=") + eyeCorrection};
+}
+
+// Every tolerance of these tests: a pixel whose shadow ray grazes a volume
+// edge (a shadow boundary) may be decided one way by the rasterizer's fill
+// rule on the volume's faces and the other way by Embree's watertight ray
+// test. Such pixels lie on a true shadow boundary (the aliasing tag of
+// classify), and they are few: at most 0.1 % of the judged pixels. Away
+// from a boundary no pixel may be false.
+constexpr double kEdgePixelShare = 0.001;
+
+void expectMatchesTheTruth(const Judged& j, const std::string& what, bool checkStencil = true) {
+  EXPECT_GT(j.counts.counted, 1000) << what;
+  EXPECT_EQ(j.counts.bias(), 0) << what << ": false pixels away from every shadow boundary";
+  EXPECT_LE(double(j.counts.aliasing()), kEdgePixelShare * double(j.counts.counted)) << what;
+  if (checkStencil) {
+    EXPECT_LE(double(j.stencilErrors), kEdgePixelShare * double(j.counts.counted)) << what;
+  }
+}
+
+report::ExpectedStencil expectedFor(const char* volume) {
+  // Triangle and silhouette volumes hold the light-facing crossings; the
+  // general method's every crossing (two per closed occluder).
+  return std::string(volume) == "general" ? report::ExpectedStencil(report::expectedTriangleVolumes)
+                                          : report::ExpectedStencil(report::expectedClosedVolumes);
+}
+
+TEST(ShadowVolume, SquareOccluderMatchesTheTruthCountForCount) {
+  const test::SquareOccluderScene square;
+  for (const char* counting : {"zpass", "zfail"}) {
+    for (const char* volume : {"triangles", "silhouette", "general"}) {
+      expectMatchesTheTruth(judge(square.scene, settings(counting, volume), 0, expectedFor(volume)),
+                            std::string(counting) + " " + volume);
+    }
+  }
+}
+
+// The default scene: its open box casts through its unlit walls, which only
+// the general method turns into volumes. Light 0 (the lamp) is the light the
+// truth counts crossings for; the sun is judged lit/shadowed only.
+TEST(ShadowVolume, DefaultSceneGeneralMethodMatchesTheTruth) {
+  Scene scene = makeDefaultScene();
+  addDefaultViewAndLights(scene);
+  for (const char* counting : {"zpass", "zfail"}) {
+    for (int light = 0; light < 2; ++light) {
+      expectMatchesTheTruth(judge(scene, settings(counting, "general"), light, expectedFor("general")),
+                            std::string(counting) + " light " + std::to_string(light), light == 0);
+    }
+  }
+}
+
+TEST(ShadowVolume, DefaultSceneSilhouetteCountsMatchTheLightFacingCrossings) {
+  Scene scene = makeDefaultScene();
+  addDefaultViewAndLights(scene);
+  for (const char* counting : {"zpass", "zfail"}) {
+    const Judged j = judge(scene, settings(counting, "silhouette"), 0, expectedFor("silhouette"));
+    EXPECT_LE(double(j.stencilErrors), kEdgePixelShare * double(j.counts.counted)) << counting;
+  }
+}
+
+// The eye under the square occluder, inside its volume: z-pass counts one
+// too few everywhere unless the clear starts at the eye's count; z-fail
+// counts to infinity and needs no correction.
+TEST(ShadowVolume, EyeInsideAVolume) {
+  const test::SquareOccluderScene square;
+  Camera camera = square.scene.cameras.front();
+  camera.eye = {0.0f, 0.5f, 0.0f};
+  camera.target = {3.0f, 0.0f, 1.5f};
+  // The eye's ray to the light enters the box: it is in one volume.
+  const volumes::WeldedMesh box = welded(square.scene.meshes[size_t(test::SquareOccluderScene::kOccluder)]);
+  const volumes::ExtrusionLight sun = volumes::extrusionLightOf(square.scene.lights[0]);
+  ASSERT_EQ(volumes::volumesContaining(box, sun, VolumeMode::Silhouette, glm::dvec3(camera.eye)), 1);
+
+  for (const char* volume : {"silhouette", "general"}) {
+    const Judged wrong = judge(square.scene, settings("zpass", volume, "0"), 0, expectedFor(volume), &camera);
+    // Every judged pixel is off by the eye's count (one volume, or two
+    // triangles for the general method): all of them are false.
+    EXPECT_EQ(wrong.stencilErrors, wrong.counts.counted) << volume;
+    EXPECT_GT(double(wrong.counts.falseTotal()), 0.99 * double(wrong.counts.counted)) << volume;
+    expectMatchesTheTruth(judge(square.scene, settings("zpass", volume, "1"), 0, expectedFor(volume), &camera),
+                          std::string("zpass corrected ") + volume);
+    expectMatchesTheTruth(judge(square.scene, settings("zfail", volume, "0"), 0, expectedFor(volume), &camera),
+                          std::string("zfail ") + volume);
+  }
+}
+
+// ---- Open and non-manifold meshes ------------------------------------------------
+
+// A ground, a single-sided quad facing away from the light (it casts, but
+// makes no volume unless unlit triangles do), and a fan of three lit fins
+// sharing one edge (non-manifold), under a sun from above.
+Scene openAndNonManifoldScene() {
+  Scene scene;
+  for (const glm::vec3 colour : {glm::vec3(0.7f), glm::vec3(0.8f, 0.2f, 0.1f), glm::vec3(0.2f, 0.4f, 0.9f)}) {
+    Material material;
+    material.baseColorFactor = glm::vec4(colour, 1.0f);
+    scene.materials.push_back(material);
+  }
+  MeshInstance ground;
+  ground.name = "ground";
+  ground.materialIndex = 0;
+  test::square_occluder_detail::addQuad(ground, {{{-40, 0, -40}, {40, 0, -40}, {40, 0, 40}, {-40, 0, 40}}}, {0, 1, 0});
+  MeshInstance unlit;
+  unlit.name = "unlit_quad";
+  unlit.materialIndex = 1;
+  test::square_occluder_detail::addQuad(unlit, {{{-3, 1.5f, -1}, {-1, 1.5f, -1}, {-1, 1.5f, 1}, {-3, 1.5f, 1}}},
+                                        {0, -1, 0});
+  MeshInstance fins = fan({-50, 0, 50});
+  fins.name = "fan";
+  fins.materialIndex = 2;
+  // Turned a quarter about +y (z -> x, x -> -z): the shared edge runs from
+  // (1, 1.5, 0) to (4, 1.5, 0), the fins reach towards -z, all lit.
+  for (glm::vec3& p : fins.positions) p = glm::vec3(1.0f, 1.5f, 0.0f) + glm::vec3(3.0f * p.z, p.y, -p.x);
+  scene.meshes = {ground, unlit, fins};
+
+  Camera camera;
+  camera.eye = {0.0f, 9.0f, 7.0f};
+  camera.target = {0.0f, 0.0f, -0.5f};
+  camera.farPlane = 100.0f;
+  scene.cameras = {camera};
+  Light sun;
+  sun.type = Light::Type::Directional;
+  sun.direction = glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f));
+  scene.lights = {sun};
+  scene.updateBounds();
+  return scene;
+}
+
+TEST(ShadowVolume, GeneralMethodIsRightOnOpenAndNonManifoldMeshes) {
+  const Scene scene = openAndNonManifoldScene();
+  for (const char* counting : {"zpass", "zfail"}) {
+    expectMatchesTheTruth(judge(scene, settings(counting, "general"), 0, expectedFor("general")), counting);
+  }
+}
+
+TEST(ShadowVolume, SilhouetteVolumesFailOnOpenAndNonManifoldMeshes) {
+  const Scene scene = openAndNonManifoldScene();
+  for (const char* counting : {"zpass", "zfail"}) {
+    const Judged j = judge(scene, settings(counting, "silhouette"), 0, expectedFor("silhouette"));
+    // The unlit quad's shadow is missing: false light, well inside it too.
+    EXPECT_GT(j.counts.falseLight(), 200) << counting;
+    EXPECT_GT(j.counts.bias(), 100) << counting;
+    // The fan's shared edge (three lit fins) has no quad: the volumes are
+    // open there and the counts go wrong over a whole region.
+    EXPECT_GT(j.stencilErrors, 200) << counting;
+  }
+}
+
+// ---- Determinism and parameters ---------------------------------------------------
+
+TEST(ShadowVolume, IdenticalForEveryThreadCount) {
+  Scene scene = makeDefaultScene();
+  addDefaultViewAndLights(scene);
+  const Technique* technique = findTechnique("shadow-volume");
+  const FrameRequest request = test::smallRequest(scene, 120, 80);
+  for (const char* counting : {"zpass", "zfail"}) {
+    for (const char* volume : {"triangles", "silhouette", "general"}) {
+      test::expectSameForAnyThreadCount(scene, "shadow-volume", settings(counting, volume));
+      RenderContext one({1, 64}), two({2, 16});
+      const Frame a = technique->render(one, request, technique->parse(settings(counting, volume)));
+      const Frame b = technique->render(two, request, technique->parse(settings(counting, volume)));
+      EXPECT_EQ(a.stencil, b.stencil) << counting << " " << volume;
+      EXPECT_EQ(a.visibility, b.visibility) << counting << " " << volume;
+    }
+  }
+}
+
+TEST(ShadowVolume, RefusesBadParameters) {
+  Scene scene = makeDefaultScene();
+  addDefaultViewAndLights(scene);
+  const Technique* technique = findTechnique("shadow-volume");
+  RenderContext context({1, 64});
+  for (const char* bad : {"counting=zmiddle", "volume=edges", "eye_correction=2", "eye_correction=yes"}) {
+    EXPECT_THROW(technique->render(context, test::smallRequest(scene, 16, 16), technique->parse({bad})), InputError)
+        << bad;
+  }
+}
+
+}  // namespace
+}  // namespace sl
