@@ -121,12 +121,14 @@ void drawVolume(raster::Rasterizer& rasterizer, raster::Framebuffer& target, con
 
 // A light cap at the pixels of the very triangle it lies on: its depth
 // equals the surface's only up to clipping rounding (the G-buffer is clipped
-// at the far plane, the volumes are not), so the depth test cannot decide
-// whether the surface is in the cap's volume. It is not (the pixel's own
-// triangle is no occluder, as in the truth): the cap counts as behind the
-// surface. The caps are drawn twice: with the depth test where the cap is
-// not the pixel's own triangle (ownTriangle false), and with a depth test
-// that always fails where it is (true; z-fail only, z-pass ignores fails).
+// at the far plane, the volumes are not), so the depth test cannot decide.
+// The pixel's own triangle is no occluder (as in the truth): the surface is
+// taken as just outside the triangle's volume, on the eye's side. A cap seen
+// from the front (the volume lies beyond the surface) then counts as behind
+// the surface, one seen from the back (the eye ray comes from inside the
+// volume) as in front of it. The caps are drawn twice: with the depth test
+// where the cap is not the pixel's own triangle (ownTriangle false), and
+// with that fixed outcome where it is (true).
 raster::FragmentShader capFragments(const volumes::VolumeGeometry& geometry, const Frame& frame, bool ownTriangle) {
   return [&geometry, &frame, ownTriangle](const raster::FragmentIn& in, raster::FragmentOut&) {
     const size_t p = size_t(in.y) * size_t(frame.width) + size_t(in.x);
@@ -135,9 +137,17 @@ raster::FragmentShader capFragments(const volumes::VolumeGeometry& geometry, con
   };
 }
 
-raster::RenderState ownCapState() {
-  raster::RenderState state = stencilPassState(true);
-  state.depth.func = raster::CompareFunc::Never;
+// The own-triangle cap draw: every fragment passes the depth test, and
+// each face gets the op of its fixed outcome.
+raster::RenderState ownCapState(bool zfail) {
+  raster::RenderState state = stencilPassState(zfail);
+  state.depth.func = raster::CompareFunc::Always;
+  if (zfail) {
+    state.stencil.front.depthPass = raster::StencilOp::DecrWrap;  // behind: its depth-fail op
+    state.stencil.back.depthPass = raster::StencilOp::Keep;       // in front: no op
+  } else {
+    state.stencil.front.depthPass = raster::StencilOp::Keep;  // behind: no op
+  }                                                           // in front: back faces' DECR_WRAP
   return state;
 }
 
@@ -153,10 +163,8 @@ void countVolumes(RenderContext& context, const FrameRequest& request, std::span
   drawVolume(context.rasterizer, gbuffer, geometry, geometry.sides, clipFromWorld, stencilPassState(s.zfail));
   drawVolume(context.rasterizer, gbuffer, geometry, geometry.caps, clipFromWorld, stencilPassState(s.zfail),
              capFragments(geometry, frame, false));
-  if (s.zfail) {
-    drawVolume(context.rasterizer, gbuffer, geometry, geometry.caps, clipFromWorld, ownCapState(),
-               capFragments(geometry, frame, true));
-  }
+  drawVolume(context.rasterizer, gbuffer, geometry, geometry.caps, clipFromWorld, ownCapState(s.zfail),
+             capFragments(geometry, frame, true));
   context.rasterizer.finish();  // the geometry dies here: every draw is done
 }
 

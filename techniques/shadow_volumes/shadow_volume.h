@@ -20,9 +20,10 @@
 //      then the caps in the same state: z-fail the light and dark caps,
 //      z-pass the light caps alone (a caster the G-buffer culls, single-sided
 //      and seen from behind, lets the eye ray into its volume through its
-//      light cap). A light cap at the pixels of its own triangle counts as
-//      behind the surface (a second z-fail draw with depth test NEVER; the
-//      depth test cannot tell equal depths apart through clipping rounding):
+//      light cap). At the pixels of its own triangle a light cap's depth
+//      test is fixed instead (a second draw, depth test ALWAYS and per-face
+//      ops; equal depths do not survive the different clipping): seen from
+//      the front it is behind the surface, from the back in front of it, so
 //      the pixel's own triangle is no occluder, as in the truth.
 //   4. Visibility 1 where the stencil is 0, 0 elsewhere (a nonzero count is
 //      shadow in every mode), then the shared Lambert shading and blended

@@ -267,13 +267,11 @@ std::vector<std::string> settings(const char* counting, const char* volume, cons
 // from a boundary no pixel may be false.
 constexpr double kEdgePixelShare = 0.001;
 
-void expectMatchesTheTruth(const Judged& j, const std::string& what, bool checkStencil = true) {
+void expectMatchesTheTruth(const Judged& j, const std::string& what) {
   EXPECT_GT(j.counts.counted, 1000) << what;
   EXPECT_EQ(j.counts.bias(), 0) << what << ": false pixels away from every shadow boundary";
   EXPECT_LE(double(j.counts.aliasing()), kEdgePixelShare * double(j.counts.counted)) << what;
-  if (checkStencil) {
-    EXPECT_LE(double(j.stencilErrors), kEdgePixelShare * double(j.counts.counted)) << what;
-  }
+  EXPECT_LE(double(j.stencilErrors), kEdgePixelShare * double(j.counts.counted)) << what;
 }
 
 report::ExpectedStencil expectedFor(const char* volume) {
@@ -294,15 +292,16 @@ TEST(ShadowVolume, SquareOccluderMatchesTheTruthCountForCount) {
 }
 
 // The default scene: its open box casts through its unlit walls, which only
-// the general method turns into volumes. Light 0 (the lamp) is the light the
-// truth counts crossings for; the sun is judged lit/shadowed only.
+// the general method turns into volumes. The stencil is light 0's (the
+// lamp, whose crossings the truth counts) whichever light is judged: judging
+// the sun checks it also where the surface faces away from the lamp.
 TEST(ShadowVolume, DefaultSceneGeneralMethodMatchesTheTruth) {
   Scene scene = makeDefaultScene();
   addDefaultViewAndLights(scene);
   for (const char* counting : {"zpass", "zfail"}) {
     for (int light = 0; light < 2; ++light) {
       expectMatchesTheTruth(judge(scene, settings(counting, "general"), light, expectedFor("general")),
-                            std::string(counting) + " light " + std::to_string(light), light == 0);
+                            std::string(counting) + " light " + std::to_string(light));
     }
   }
 }
