@@ -1,5 +1,7 @@
 #include "techniques/shadow_volumes/shadow_volume.h"
 
+#include <cmath>
+#include <functional>
 #include <string>
 
 #include "pipeline/blended_pass.h"
@@ -14,7 +16,9 @@ using volumes::VolumeMode;
 
 std::vector<TechniqueParameter> ShadowVolumeTechnique::parameters() const {
   return {
-      {"counting", "zfail", "zpass or zfail", "stencil counting: on depth pass from the eye, or on depth fail to infinity"},
+      {"counting", "zfail", "zpass, zfail or mixed",
+       "stencil counting: on depth pass from the eye, on depth fail to infinity, or per mesh zpass unless its "
+       "volume may reach the near plane"},
       {"volume", "general", "triangles, silhouette or general",
        "volume geometry: every light-facing triangle, silhouette edges (closed meshes), or edge counters (any mesh)"},
       {"eye_correction", "1", "0 or 1", "zpass: start the count at the number of volumes containing the eye"},
@@ -23,8 +27,10 @@ std::vector<TechniqueParameter> ShadowVolumeTechnique::parameters() const {
 
 namespace {
 
+enum class Counting { ZPass, ZFail, Mixed };
+
 struct Settings {
-  bool zfail = true;
+  Counting counting = Counting::ZFail;
   VolumeMode mode = VolumeMode::General;
   bool eyeCorrection = true;
 };
@@ -32,9 +38,9 @@ struct Settings {
 Settings settingsFrom(const ParameterSet& parameters) {
   Settings s;
   const std::string counting = parameters.text("counting");
-  if (counting != "zpass" && counting != "zfail")
-    throw InputError("shadow-volume: counting must be 'zpass' or 'zfail', not '" + counting + "'");
-  s.zfail = counting == "zfail";
+  if (counting != "zpass" && counting != "zfail" && counting != "mixed")
+    throw InputError("shadow-volume: counting must be 'zpass', 'zfail' or 'mixed', not '" + counting + "'");
+  s.counting = counting == "zpass" ? Counting::ZPass : counting == "zfail" ? Counting::ZFail : Counting::Mixed;
   s.mode = volumes::volumeModeFromName(parameters.text("volume"));
   const float eye = parameters.number("eye_correction");
   if (eye != 0.0f && eye != 1.0f) throw InputError("shadow-volume: eye_correction must be 0 or 1");
@@ -78,19 +84,54 @@ std::vector<volumes::WeldedMesh> weldScene(const Scene& scene) {
   return welded;
 }
 
-volumes::VolumeGeometry sceneVolume(std::span<const volumes::WeldedMesh> meshes, const Light& light,
-                                    const Settings& s) {
-  volumes::VolumeGeometry geometry;
-  const volumes::ExtrusionLight extrusion = volumes::extrusionLightOf(light);
-  const volumes::Caps caps = s.zfail ? volumes::Caps::LightAndDark : volumes::Caps::Light;
-  for (size_t m = 0; m < meshes.size(); ++m)
-    volumes::appendVolume(meshes[m], int32_t(m), extrusion, s.mode, caps, geometry);
-  return geometry;
+// The camera's near-plane rectangle in world space, grown by 1 % (the
+// mixed method's test must not miss a volume that touches its edge).
+std::array<glm::dvec3, 4> nearRectangle(const FrameRequest& request) {
+  const Camera& camera = request.camera;
+  const double halfHeight = 1.01 * double(camera.nearPlane) * std::tan(glm::radians(double(camera.fovYDegrees)) / 2.0);
+  const double halfWidth = halfHeight * double(request.width) / double(request.height);
+  const glm::dmat4 worldFromView = glm::inverse(glm::dmat4(camera.viewFromWorld()));
+  std::array<glm::dvec3, 4> corners;
+  const double signs[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  for (size_t i = 0; i < 4; ++i) {
+    const glm::dvec4 pView(signs[i][0] * halfWidth, signs[i][1] * halfHeight, -double(camera.nearPlane), 1.0);
+    corners[i] = glm::dvec3(worldFromView * pView);
+  }
+  return corners;
 }
 
+// One light's volumes, split by the counting each mesh uses.
+struct LightVolumes {
+  volumes::VolumeGeometry zpass, zfail;
+  int zpassMeshes = 0, zfailMeshes = 0;
+};
+
+LightVolumes sceneVolumes(const FrameRequest& request, std::span<const volumes::WeldedMesh> meshes, const Light& light,
+                          const Settings& s) {
+  LightVolumes result;
+  const volumes::ExtrusionLight extrusion = volumes::extrusionLightOf(light);
+  const std::array<glm::dvec3, 4> nearCorners = nearRectangle(request);
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    const MeshInstance& mesh = request.scene->meshes[m];
+    const bool zfail = s.counting == Counting::ZFail ||
+                       (s.counting == Counting::Mixed &&
+                        volumes::volumeMayReachRectangle(glm::dvec3(mesh.boundsMin), glm::dvec3(mesh.boundsMax),
+                                                         extrusion, nearCorners));
+    // z-pass draws the light caps too: a caster the G-buffer culls lets the
+    // eye ray into its volume through its light cap.
+    volumes::appendVolume(meshes[m], int32_t(m), extrusion, s.mode,
+                          zfail ? volumes::Caps::LightAndDark : volumes::Caps::Light, zfail ? result.zfail : result.zpass);
+    ++(zfail ? result.zfailMeshes : result.zpassMeshes);
+  }
+  return result;
+}
+
+// The z-pass clear: volumes containing the eye (only z-pass counts from
+// the eye's side; mixed sends every volume that may reach the near plane to
+// z-fail).
 uint8_t stencilClearValue(std::span<const volumes::WeldedMesh> meshes, const Light& light, const Settings& s,
                           const glm::vec3& eyeWorld) {
-  if (s.zfail || !s.eyeCorrection) return 0;
+  if (s.counting != Counting::ZPass || !s.eyeCorrection) return 0;
   const volumes::ExtrusionLight extrusion = volumes::extrusionLightOf(light);
   int count = 0;
   for (const volumes::WeldedMesh& mesh : meshes)
@@ -151,28 +192,66 @@ raster::RenderState ownCapState(bool zfail) {
   return state;
 }
 
+// Runs the draws queued by `draw` and adds the fragments they covered and
+// the stencil values they changed.
+void measured(raster::Rasterizer& rasterizer, int64_t& covered, int64_t& stencilWrites,
+              const std::function<void()>& draw) {
+  const raster::RasterStats before = rasterizer.stats();
+  draw();
+  rasterizer.finish();
+  covered += int64_t(rasterizer.stats().fragmentsCovered - before.fragmentsCovered);
+  stencilWrites += int64_t(rasterizer.stats().stencilWrites - before.stencilWrites);
+}
+
 // Steps 2 and 3 for one light: the stencil of `gbuffer` holds its counts.
 void countVolumes(RenderContext& context, const FrameRequest& request, std::span<const volumes::WeldedMesh> meshes,
-                  const Light& light, const Settings& s, const Frame& frame, raster::Framebuffer& gbuffer) {
+                  const Light& light, const Settings& s, const Frame& frame, raster::Framebuffer& gbuffer,
+                  ShadowVolumeFill& fill) {
   raster::ClearValues clear;
   clear.clearColor = clear.clearDepth = false;
   clear.stencil = stencilClearValue(meshes, light, s, request.camera.eye);
   context.rasterizer.clear(gbuffer, clear);
-  const volumes::VolumeGeometry geometry = sceneVolume(meshes, light, s);
+  const LightVolumes volumes = sceneVolumes(request, meshes, light, s);
+  fill.zpassMeshes += volumes.zpassMeshes;
+  fill.zfailMeshes += volumes.zfailMeshes;
+  fill.sideQuads += volumes.zpass.sideQuadCount + volumes.zfail.sideQuadCount;
   const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
-  drawVolume(context.rasterizer, gbuffer, geometry, geometry.sides, clipFromWorld, stencilPassState(s.zfail));
-  drawVolume(context.rasterizer, gbuffer, geometry, geometry.caps, clipFromWorld, stencilPassState(s.zfail),
-             capFragments(geometry, frame, false));
-  drawVolume(context.rasterizer, gbuffer, geometry, geometry.caps, clipFromWorld, ownCapState(s.zfail),
-             capFragments(geometry, frame, true));
-  context.rasterizer.finish();  // the geometry dies here: every draw is done
+  raster::Rasterizer& rasterizer = context.rasterizer;
+  auto each = [&](const std::function<void(const volumes::VolumeGeometry&, bool zfail)>& body) {
+    body(volumes.zpass, false);
+    body(volumes.zfail, true);
+  };
+  measured(rasterizer, fill.sideFragments, fill.stencilWrites, [&] {
+    each([&](const volumes::VolumeGeometry& g, bool zfail) {
+      drawVolume(rasterizer, gbuffer, g, g.sides, clipFromWorld, stencilPassState(zfail));
+    });
+  });
+  measured(rasterizer, fill.capFragments, fill.stencilWrites, [&] {
+    each([&](const volumes::VolumeGeometry& g, bool zfail) {
+      drawVolume(rasterizer, gbuffer, g, g.caps, clipFromWorld, stencilPassState(zfail), capFragments(g, frame, false));
+    });
+  });
+  // The own-triangle draw repeats the caps' coverage: its fill is not the
+  // algorithm's (one cap draw in GL) and is not counted; its writes are.
+  int64_t ownCovered = 0;
+  measured(rasterizer, ownCovered, fill.stencilWrites, [&] {
+    each([&](const volumes::VolumeGeometry& g, bool zfail) {
+      drawVolume(rasterizer, gbuffer, g, g.caps, clipFromWorld, ownCapState(zfail), capFragments(g, frame, true));
+    });
+  });
 }
 
 }  // namespace
 
 void ShadowVolumeTechnique::render(RenderContext& context, const FrameRequest& request,
                                    const ParameterSet& parameters, Frame& frame) const {
+  renderShadowVolumes(context, request, parameters, frame);
+}
+
+ShadowVolumeFill renderShadowVolumes(RenderContext& context, const FrameRequest& request,
+                                     const ParameterSet& parameters, Frame& frame) {
   const Settings s = settingsFrom(parameters);
+  ShadowVolumeFill fill;
   const std::vector<DrawItem> items = makeDrawList(*request.scene);
   const std::vector<volumes::WeldedMesh> meshes = weldScene(*request.scene);
 
@@ -183,7 +262,7 @@ void ShadowVolumeTechnique::render(RenderContext& context, const FrameRequest& r
 
   for (size_t l = 0; l < lightCount; ++l) {
     // Passes 2 and 3: clear and count.
-    countVolumes(context, request, meshes, request.lights[l], s, frame, gbuffer);
+    countVolumes(context, request, meshes, request.lights[l], s, frame, gbuffer, fill);
     // Pass 4: lit where the count is zero (each row writes its own pixels).
     const std::vector<uint8_t>& stencil = gbuffer.stencil();
     context.rasterizer.parallelFor(frame.height, [&](int y) {
@@ -197,6 +276,7 @@ void ShadowVolumeTechnique::render(RenderContext& context, const FrameRequest& r
   shadeLambert(context.rasterizer, gbuffer, request.lights, frame);
   drawBlendedSurfaces(context, items, cameraClipFromWorld(request), request.camera.eye, request.lights, gbuffer,
                       frame);
+  return fill;
 }
 
 }  // namespace sl

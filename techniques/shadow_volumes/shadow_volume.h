@@ -28,6 +28,12 @@
 //   4. Visibility 1 where the stencil is 0, 0 elsewhere (a nonzero count is
 //      shadow in every mode), then the shared Lambert shading and blended
 //      surfaces.
+// mixed counts each mesh's volume by z-fail when it may reach the camera's
+// near-plane rectangle (its bounding box meets the hull of the rectangle and
+// the light, volume_geometry.h) and by z-pass otherwise (bgfx's example 14
+// offers the same choice): the counts are z-fail's, without the dark caps of
+// the volumes that stay clear of the near plane, and no eye correction.
+// renderShadowVolumes returns the fill (fragments covered by sides and caps).
 // z-pass counts from the near plane: the eye correction (volumes holding the
 // eye point) is exact unless a volume face passes between the eye and the
 // near plane.
@@ -37,7 +43,7 @@
 // "closed" (light-facing crossings), general "triangles" (every crossing).
 //
 // Parameters (units):
-//   counting          zpass or zfail (default zfail)
+//   counting          zpass, zfail or mixed (default zfail)
 //   volume            triangles, silhouette or general (default general)
 //   eye_correction    0 or 1: zpass offsets the stencil clear by the volumes
 //                     containing the eye (default 1; 0 shows the error)
@@ -67,5 +73,19 @@ class ShadowVolumeTechnique : public Technique {
   void render(RenderContext& context, const FrameRequest& request, const ParameterSet& parameters,
               Frame& frame) const override;
 };
+
+// The stencil passes' fill, summed over lights: what shadow volumes cost
+// (the lecture's overdraw) and what mixed counting saves in caps.
+struct ShadowVolumeFill {
+  int64_t sideFragments = 0;  // pixel centres covered by side quads
+  int64_t capFragments = 0;   // pixel centres covered by light and dark caps
+  int64_t stencilWrites = 0;  // fragments that changed a stencil value
+  int64_t sideQuads = 0;      // quads drawn, multiplicities included
+  int zpassMeshes = 0, zfailMeshes = 0;  // meshes counted each way
+};
+
+// ShadowVolumeTechnique::render, returning the fill.
+ShadowVolumeFill renderShadowVolumes(RenderContext& context, const FrameRequest& request,
+                                     const ParameterSet& parameters, Frame& frame);
 
 }  // namespace sl

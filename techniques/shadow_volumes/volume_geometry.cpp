@@ -1,6 +1,8 @@
 #include "techniques/shadow_volumes/volume_geometry.h"
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdlib>
 #include <string>
 #include <unordered_map>
@@ -287,6 +289,72 @@ int volumesContaining(const WeldedMesh& mesh, const ExtrusionLight& light, Volum
     count += segmentCrosses(p, dir, tMax, pointOf(mesh, tri[0]), pointOf(mesh, tri[1]), pointOf(mesh, tri[2]));
   }
   return count;
+}
+
+// ---- Which volumes may reach the near plane ---------------------------------------
+
+namespace {
+
+struct Plane {
+  glm::dvec3 normal;  // outward: inside where dot(normal, x) + offset <= 0
+  double offset = 0.0;
+};
+
+// The plane through `point` with this normal, turned so `inside` is inside.
+Plane planeFacingAway(const glm::dvec3& normal, const glm::dvec3& point, const glm::dvec3& inside) {
+  Plane plane{normal, -glm::dot(normal, point)};
+  if (glm::dot(plane.normal, inside) + plane.offset > 0.0) plane = {-plane.normal, -plane.offset};
+  return plane;
+}
+
+// Whether the whole box lies strictly outside the plane.
+bool boxOutside(const Plane& plane, const glm::dvec3& lo, const glm::dvec3& hi) {
+  glm::dvec3 nearest;
+  for (int i = 0; i < 3; ++i) nearest[i] = plane.normal[i] > 0.0 ? lo[i] : hi[i];
+  return glm::dot(plane.normal, nearest) + plane.offset > 0.0;
+}
+
+}  // namespace
+
+bool volumeMayReachRectangle(const glm::dvec3& lo, const glm::dvec3& hi, const ExtrusionLight& light,
+                             const std::array<glm::dvec3, 4>& corners) {
+  const glm::dvec3 centre = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
+  const glm::dvec3 towardsLight = light.directional ? -light.direction : light.position - centre;
+  // A point inside the hull, off the rectangle's plane.
+  const glm::dvec3 inside = light.directional ? centre + 1e-3 * glm::length(corners[2] - corners[0]) * towardsLight
+                                              : 0.5 * (centre + light.position);
+  const glm::dvec3 baseNormal = glm::cross(corners[1] - corners[0], corners[2] - corners[0]);
+  if (glm::dot(baseNormal, towardsLight) == 0.0) return true;  // the light is in the rectangle's plane
+  std::array<Plane, 5> planes;
+  planes[0] = planeFacingAway(baseNormal, corners[0], inside);
+  for (int i = 0; i < 4; ++i) {
+    const glm::dvec3& a = corners[size_t(i)];
+    const glm::dvec3& b = corners[size_t((i + 1) % 4)];
+    const glm::dvec3 normal =
+        light.directional ? glm::cross(b - a, towardsLight) : glm::cross(a - light.position, b - light.position);
+    if (glm::dot(normal, normal) == 0.0) return true;
+    planes[size_t(i + 1)] = planeFacingAway(normal, a, inside);
+  }
+  for (const Plane& plane : planes)
+    if (boxOutside(plane, lo, hi)) return false;
+  // The box's own face planes: the hull's extent along each axis (to
+  // infinity towards a directional light).
+  for (int axis = 0; axis < 3; ++axis) {
+    double hullLo = INFINITY, hullHi = -INFINITY;
+    for (const glm::dvec3& c : corners) {
+      hullLo = std::min(hullLo, c[axis]);
+      hullHi = std::max(hullHi, c[axis]);
+    }
+    if (light.directional) {
+      if (towardsLight[axis] > 0.0) hullHi = INFINITY;
+      if (towardsLight[axis] < 0.0) hullLo = -INFINITY;
+    } else {
+      hullLo = std::min(hullLo, light.position[axis]);
+      hullHi = std::max(hullHi, light.position[axis]);
+    }
+    if (hullHi < lo[axis] || hullLo > hi[axis]) return false;
+  }
+  return true;
 }
 
 }  // namespace sl::volumes

@@ -123,4 +123,14 @@ void appendVolume(const WeldedMesh& mesh, int32_t meshId, const ExtrusionLight& 
 // for a directional light). The z-pass eye correction.
 int volumesContaining(const WeldedMesh& mesh, const ExtrusionLight& light, VolumeMode mode, const glm::dvec3& p);
 
+// Whether the shadow volume of anything inside the box [lo, hi] can reach
+// the rectangle `corners` (the camera's near plane in world space, corners
+// in order around it): whether the box meets the convex hull of the
+// rectangle and the light (for a directional light, the rectangle swept
+// towards the light). Conservative: only the hull's and the box's face
+// planes are tried as separating planes, and a light in the rectangle's
+// plane answers true.
+bool volumeMayReachRectangle(const glm::dvec3& lo, const glm::dvec3& hi, const ExtrusionLight& light,
+                             const std::array<glm::dvec3, 4>& corners);
+
 }  // namespace sl::volumes

@@ -13,6 +13,7 @@
 #include "pipeline/truth/ground_truth.h"
 #include "square_occluder_scene.h"
 #include "technique_test_util.h"
+#include "techniques/shadow_volumes/shadow_volume.h"
 #include "techniques/shadow_volumes/volume_geometry.h"
 
 namespace sl {
@@ -403,6 +404,75 @@ TEST(ShadowVolume, SilhouetteVolumesFailOnOpenAndNonManifoldMeshes) {
   }
 }
 
+// ---- Mixed counting and fill ------------------------------------------------------
+
+// The hull of a rectangle at z = 0 ([-1, 1]^2) and a light.
+TEST(ShadowVolumeGeometry, WhichVolumesMayReachTheNearRectangle) {
+  const std::array<glm::dvec3, 4> rectangle{{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}};
+  auto box = [](const glm::dvec3& centre) { return std::pair{centre - glm::dvec3(0.1), centre + glm::dvec3(0.1)}; };
+  volumes::ExtrusionLight lamp;
+  lamp.position = {0, 0, 10};
+  const std::pair<glm::dvec3, glm::dvec3> between = box({0, 0, 5}), beside = box({5, 0, 5}), behind = box({0, 0, -5}),
+                                          beyond = box({0, 0, 12}), nearCorner = box({0.55, 0.55, 5});
+  EXPECT_TRUE(volumes::volumeMayReachRectangle(between.first, between.second, lamp, rectangle));
+  EXPECT_TRUE(volumes::volumeMayReachRectangle(nearCorner.first, nearCorner.second, lamp, rectangle));
+  EXPECT_FALSE(volumes::volumeMayReachRectangle(beside.first, beside.second, lamp, rectangle));
+  EXPECT_FALSE(volumes::volumeMayReachRectangle(behind.first, behind.second, lamp, rectangle));
+  EXPECT_FALSE(volumes::volumeMayReachRectangle(beyond.first, beyond.second, lamp, rectangle));
+  // A sun towards +z: the rectangle swept up to infinity.
+  const volumes::ExtrusionLight sun = sunTowards({0, 0, 1});
+  const auto high = box({0, 0, 100}), highBeside = box({3, 0, 100});
+  EXPECT_TRUE(volumes::volumeMayReachRectangle(high.first, high.second, sun, rectangle));
+  EXPECT_FALSE(volumes::volumeMayReachRectangle(highBeside.first, highBeside.second, sun, rectangle));
+  EXPECT_FALSE(volumes::volumeMayReachRectangle(behind.first, behind.second, sun, rectangle));
+}
+
+ShadowVolumeFill fillOf(const Scene& scene, const std::vector<std::string>& sets, Frame& frame,
+                        const Camera* camera = nullptr) {
+  const Technique* technique = findTechnique("shadow-volume");
+  FrameRequest request = test::smallRequest(scene, 160, 100);
+  if (camera) request.camera = *camera;
+  RenderContext context({2, 32});
+  return renderShadowVolumes(context, request, technique->parse(sets), frame);
+}
+
+// Mixed counting: the same counts as z-fail, with the dark caps of the
+// volumes that cannot reach the near plane left out.
+TEST(ShadowVolume, MixedCountsAsZFailWithLessCapFill) {
+  Scene scene = makeDefaultScene();
+  addDefaultViewAndLights(scene);
+  Frame zfail, mixed;
+  const ShadowVolumeFill zfailFill = fillOf(scene, settings("zfail", "general"), zfail);
+  const ShadowVolumeFill mixedFill = fillOf(scene, settings("mixed", "general"), mixed);
+  // The same count on every covered pixel (background pixels hold what the
+  // faces in front of the cleared depth left, which differs by method).
+  int64_t differ = 0;
+  for (size_t p = 0; p < zfail.stencil.size(); ++p)
+    if (zfail.position[p].w > 0.0f) differ += zfail.stencil[p] != mixed.stencil[p];
+  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(zfail.visibility, mixed.visibility);
+  // The default camera is outside every volume: all meshes go z-pass.
+  EXPECT_EQ(mixedFill.zfailMeshes, 0);
+  EXPECT_EQ(mixedFill.zpassMeshes, int(2 * scene.meshes.size()));
+  EXPECT_EQ(mixedFill.sideFragments, zfailFill.sideFragments);
+  EXPECT_LT(mixedFill.capFragments, zfailFill.capFragments);
+  EXPECT_GT(zfailFill.stencilWrites, 0);
+}
+
+TEST(ShadowVolume, MixedSendsTheVolumeAroundTheEyeToZFail) {
+  const test::SquareOccluderScene square;
+  Camera camera = square.scene.cameras.front();
+  camera.eye = {0.0f, 0.5f, 0.0f};
+  camera.target = {3.0f, 0.0f, 1.5f};
+  Frame frame;
+  const ShadowVolumeFill fill = fillOf(square.scene, settings("mixed", "general", "0"), frame, &camera);
+  // The occluder's volume holds the eye; the ground's and the ramp's lie beyond it.
+  EXPECT_EQ(fill.zfailMeshes, 1);
+  EXPECT_EQ(fill.zpassMeshes, 2);
+  expectMatchesTheTruth(judge(square.scene, settings("mixed", "general", "0"), 0, expectedFor("general"), &camera),
+                        "mixed, eye inside");
+}
+
 // ---- Determinism and parameters ---------------------------------------------------
 
 TEST(ShadowVolume, IdenticalForEveryThreadCount) {
@@ -410,7 +480,7 @@ TEST(ShadowVolume, IdenticalForEveryThreadCount) {
   addDefaultViewAndLights(scene);
   const Technique* technique = findTechnique("shadow-volume");
   const FrameRequest request = test::smallRequest(scene, 120, 80);
-  for (const char* counting : {"zpass", "zfail"}) {
+  for (const char* counting : {"zpass", "zfail", "mixed"}) {
     for (const char* volume : {"triangles", "silhouette", "general"}) {
       test::expectSameForAnyThreadCount(scene, "shadow-volume", settings(counting, volume));
       RenderContext one({1, 64}), two({2, 16});
