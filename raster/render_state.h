@@ -38,6 +38,11 @@ struct StencilFace {
   StencilOp stencilFail = StencilOp::Keep;  // sfail: stencil test failed
   StencilOp depthFail = StencilOp::Keep;    // dpfail: stencil passed, depth failed
   StencilOp depthPass = StencilOp::Keep;    // dppass: both passed (or no depth test)
+  // Extension, not GL 4.5 (modeled on AMD_stencil_operation_extended's
+  // glStencilOpValueAMD): Incr, Decr, IncrWrap and DecrWrap step by this
+  // value instead of 1 (saturating at 0 and 255, or modulo 256), so one
+  // fragment adds or subtracts k. Default 1: GL's behaviour.
+  uint8_t opValue = 1;
   bool operator==(const StencilFace&) const = default;
 };
 

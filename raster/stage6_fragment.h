@@ -37,17 +37,19 @@ inline bool stencilTest(const StencilFace& face, uint8_t stored) {
 }
 
 // GL 4.5 Table 17.2, then the write mask: only the bits set in writeMask are
-// replaced by the op's result.
+// replaced by the op's result. The increments and decrements step by the
+// face's opValue (1 in GL; see StencilFace).
 inline uint8_t applyStencilOp(StencilOp op, const StencilFace& face, uint8_t stored) {
   uint8_t result = stored;
+  const int step = face.opValue;
   switch (op) {
     case StencilOp::Keep: result = stored; break;
     case StencilOp::Zero: result = 0; break;
     case StencilOp::Replace: result = face.ref; break;
-    case StencilOp::Incr: result = stored == 0xFF ? 0xFF : uint8_t(stored + 1); break;
-    case StencilOp::IncrWrap: result = uint8_t(stored + 1); break;
-    case StencilOp::Decr: result = stored == 0 ? 0 : uint8_t(stored - 1); break;
-    case StencilOp::DecrWrap: result = uint8_t(stored - 1); break;
+    case StencilOp::Incr: result = uint8_t(std::min(int(stored) + step, 0xFF)); break;
+    case StencilOp::IncrWrap: result = uint8_t(int(stored) + step); break;
+    case StencilOp::Decr: result = uint8_t(std::max(int(stored) - step, 0)); break;
+    case StencilOp::DecrWrap: result = uint8_t(int(stored) - step); break;
     case StencilOp::Invert: result = uint8_t(~stored); break;
   }
   return uint8_t((stored & ~face.writeMask) | (result & face.writeMask));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "pipeline/blended_pass.h"
@@ -22,6 +23,8 @@ std::vector<TechniqueParameter> ShadowVolumeTechnique::parameters() const {
       {"volume", "general", "triangles, silhouette or general",
        "volume geometry: every light-facing triangle, silhouette edges (closed meshes), or edge counters (any mesh)"},
       {"eye_correction", "1", "0 or 1", "zpass: start the count at the number of volumes containing the eye"},
+      {"multiplicity", "repeat", "repeat or add_k",
+       "a quad of multiplicity k: drawn k times (GL), or once with the stencil stage's add-k extension"},
   };
 }
 
@@ -33,6 +36,7 @@ struct Settings {
   Counting counting = Counting::ZFail;
   VolumeMode mode = VolumeMode::General;
   bool eyeCorrection = true;
+  bool addK = false;  // multiplicity=add_k
 };
 
 Settings settingsFrom(const ParameterSet& parameters) {
@@ -45,6 +49,10 @@ Settings settingsFrom(const ParameterSet& parameters) {
   const float eye = parameters.number("eye_correction");
   if (eye != 0.0f && eye != 1.0f) throw InputError("shadow-volume: eye_correction must be 0 or 1");
   s.eyeCorrection = eye == 1.0f;
+  const std::string multiplicity = parameters.text("multiplicity");
+  if (multiplicity != "repeat" && multiplicity != "add_k")
+    throw InputError("shadow-volume: multiplicity must be 'repeat' or 'add_k', not '" + multiplicity + "'");
+  s.addK = multiplicity == "add_k";
   return s;
 }
 
@@ -109,6 +117,7 @@ struct LightVolumes {
 LightVolumes sceneVolumes(const FrameRequest& request, std::span<const volumes::WeldedMesh> meshes, const Light& light,
                           const Settings& s) {
   LightVolumes result;
+  result.zpass.repeatMultiples = result.zfail.repeatMultiples = !s.addK;
   const volumes::ExtrusionLight extrusion = volumes::extrusionLightOf(light);
   const std::array<glm::dvec3, 4> nearCorners = nearRectangle(request);
   for (size_t m = 0; m < meshes.size(); ++m) {
@@ -192,6 +201,18 @@ raster::RenderState ownCapState(bool zfail) {
   return state;
 }
 
+// The side triangles of each multiplicity (add_k), by increasing k; a k
+// that is a multiple of 256 changes no 8-bit count and is left out.
+std::map<int, std::vector<uint32_t>> sidesByMultiplicity(const volumes::VolumeGeometry& g) {
+  std::map<int, std::vector<uint32_t>> byStep;
+  for (size_t t = 0; t < g.sideSteps.size(); ++t) {
+    if (g.sideSteps[t] % 256 == 0) continue;
+    std::vector<uint32_t>& indices = byStep[g.sideSteps[t]];
+    indices.insert(indices.end(), g.sides.begin() + std::ptrdiff_t(3 * t), g.sides.begin() + std::ptrdiff_t(3 * t + 3));
+  }
+  return byStep;
+}
+
 // Runs the draws queued by `draw` and adds the fragments they covered and
 // the stencil values they changed.
 void measured(raster::Rasterizer& rasterizer, int64_t& covered, int64_t& stencilWrites,
@@ -221,9 +242,19 @@ void countVolumes(RenderContext& context, const FrameRequest& request, std::span
     body(volumes.zpass, false);
     body(volumes.zfail, true);
   };
+  std::vector<std::vector<uint32_t>> sidesByStep;  // add_k: alive until the draws finish
   measured(rasterizer, fill.sideFragments, fill.stencilWrites, [&] {
     each([&](const volumes::VolumeGeometry& g, bool zfail) {
-      drawVolume(rasterizer, gbuffer, g, g.sides, clipFromWorld, stencilPassState(zfail));
+      if (!s.addK) {
+        drawVolume(rasterizer, gbuffer, g, g.sides, clipFromWorld, stencilPassState(zfail));
+        return;
+      }
+      // One draw per multiplicity k, each fragment stepping the stencil by k.
+      for (auto& [k, indices] : sidesByMultiplicity(g)) {
+        raster::RenderState state = stencilPassState(zfail);
+        state.stencil.front.opValue = state.stencil.back.opValue = uint8_t(k & 0xFF);  // counts are modulo 256
+        drawVolume(rasterizer, gbuffer, g, sidesByStep.emplace_back(std::move(indices)), clipFromWorld, state);
+      }
     });
   });
   measured(rasterizer, fill.capFragments, fill.stencilWrites, [&] {

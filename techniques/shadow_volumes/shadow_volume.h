@@ -47,6 +47,11 @@
 //   volume            triangles, silhouette or general (default general)
 //   eye_correction    0 or 1: zpass offsets the stencil clear by the volumes
 //                     containing the eye (default 1; 0 shows the error)
+//   multiplicity      repeat or add_k: a general-method quad of multiplicity
+//                     k is drawn k times with INCR_WRAP/DECR_WRAP (GL), or
+//                     once per k with the stencil stage's operation value k
+//                     (raster/render_state.h StencilFace::opValue, this
+//                     project's extension); the counts are identical (default repeat)
 // Expected artifacts: count errors of one along mesh edges, where a volume
 // face passes through the very surface and the rasterizer and the truth
 // decide the touching pixel differently (also where an eye ray grazes an

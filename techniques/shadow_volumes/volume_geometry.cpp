@@ -232,13 +232,15 @@ void appendVolume(const WeldedMesh& mesh, int32_t meshId, const ExtrusionLight& 
   // light's quad is the one triangle (a, a', b).
   for (const SideQuad& quad : sideQuads(mesh, facings, mode)) {
     const uint32_t a = first + quad.from, b = first + quad.to;
-    for (int k = 0; k < quad.multiplicity; ++k) {
+    const int copies = geometry.repeatMultiples ? quad.multiplicity : 1;
+    for (int k = 0; k < copies; ++k) {
       if (light.directional) {
         geometry.sides.insert(geometry.sides.end(), {a, far(quad.from), b});
       } else {
         geometry.sides.insert(geometry.sides.end(), {a, far(quad.from), far(quad.to), a, far(quad.to), b});
       }
     }
+    if (!geometry.repeatMultiples) geometry.sideSteps.resize(geometry.sides.size() / 3, quad.multiplicity);
     geometry.sideQuadCount += quad.multiplicity;
   }
   if (caps == Caps::None) return;

@@ -100,8 +100,13 @@ std::vector<uint32_t> volumeTriangles(const WeldedMesh& mesh, std::span<const Fa
 // n + i is its extrusion to infinity with w = 0 (one vertex for all of them
 // for a directional light). Side and cap triangle lists index `vertices`.
 struct VolumeGeometry {
+  // Set before appending. true: a quad of multiplicity k is in `sides` k
+  // times (GL's stencil adds one per fragment). false: once, with k in
+  // sideSteps (for the stencil stage's add-k extension, StencilFace::opValue).
+  bool repeatMultiples = true;
   std::vector<glm::vec4> vertices;
   std::vector<uint32_t> sides;  // triangle list: every side quad
+  std::vector<int> sideSteps;   // repeatMultiples false: per side triangle, its quad's multiplicity
   std::vector<uint32_t> caps;   // triangle list: light and dark caps
   // Per cap triangle: the mesh id and source triangle of a light cap (the
   // surface it lies on), {-1, -1} for a dark cap.

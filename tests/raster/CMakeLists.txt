@@ -15,6 +15,7 @@ add_executable(test_raster
   test_interpolation.cpp
   test_polygon_offset.cpp
   test_stencil.cpp
+  test_stencil_op_value.cpp
 )
 target_include_directories(test_raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_raster PRIVATE shadowlab_raster GTest::gtest_main)

@@ -473,6 +473,26 @@ TEST(ShadowVolume, MixedSendsTheVolumeAroundTheEyeToZFail) {
                         "mixed, eye inside");
 }
 
+// The add-k extension draws each general-method quad once: the same count
+// on every pixel as drawing it k times, in fewer side fragments.
+TEST(ShadowVolume, AddKGivesTheCountsOfRepeatedQuads) {
+  Scene scene = makeDefaultScene();
+  addDefaultViewAndLights(scene);
+  const Scene open = openAndNonManifoldScene();  // its fan's shared edge has k = 3
+  for (const Scene* s : {static_cast<const Scene*>(&scene), &open}) {
+    for (const char* counting : {"zpass", "zfail"}) {
+      std::vector<std::string> repeat = settings(counting, "general"), addK = repeat;
+      addK.push_back("multiplicity=add_k");
+      Frame a, b;
+      const ShadowVolumeFill repeated = fillOf(*s, repeat, a), added = fillOf(*s, addK, b);
+      EXPECT_EQ(a.stencil, b.stencil) << counting;
+      EXPECT_EQ(a.visibility, b.visibility) << counting;
+      EXPECT_EQ(repeated.sideQuads, added.sideQuads);
+      EXPECT_LT(added.sideFragments, repeated.sideFragments) << counting;
+    }
+  }
+}
+
 // ---- Determinism and parameters ---------------------------------------------------
 
 TEST(ShadowVolume, IdenticalForEveryThreadCount) {
@@ -483,6 +503,11 @@ TEST(ShadowVolume, IdenticalForEveryThreadCount) {
   for (const char* counting : {"zpass", "zfail", "mixed"}) {
     for (const char* volume : {"triangles", "silhouette", "general"}) {
       test::expectSameForAnyThreadCount(scene, "shadow-volume", settings(counting, volume));
+      if (std::string(volume) == "general") {
+        std::vector<std::string> addK = settings(counting, volume);
+        addK.push_back("multiplicity=add_k");
+        test::expectSameForAnyThreadCount(scene, "shadow-volume", addK);
+      }
       RenderContext one({1, 64}), two({2, 16});
       const Frame a = technique->render(one, request, technique->parse(settings(counting, volume)));
       const Frame b = technique->render(two, request, technique->parse(settings(counting, volume)));
@@ -497,7 +522,7 @@ TEST(ShadowVolume, RefusesBadParameters) {
   addDefaultViewAndLights(scene);
   const Technique* technique = findTechnique("shadow-volume");
   RenderContext context({1, 64});
-  for (const char* bad : {"counting=zmiddle", "volume=edges", "eye_correction=2", "eye_correction=yes"}) {
+  for (const char* bad : {"counting=zmiddle", "volume=edges", "eye_correction=2", "eye_correction=yes", "multiplicity=twice"}) {
     EXPECT_THROW(technique->render(context, test::smallRequest(scene, 16, 16), technique->parse({bad})), InputError)
         << bad;
   }
