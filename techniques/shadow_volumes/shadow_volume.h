@@ -70,8 +70,8 @@ class ShadowVolumeTechnique : public Technique {
  public:
   std::string_view name() const override { return "shadow-volume"; }
   std::string_view summary() const override {
-    return "stencil shadow volumes, z-pass or z-fail, from every light-facing triangle, silhouette edges, or "
-           "Bergeron's edge counters for open meshes";
+    return "stencil shadow volumes, z-pass, z-fail or mixed, from every light-facing triangle, silhouette edges, "
+           "or Bergeron's edge counters for open meshes";
   }
   std::vector<TechniqueParameter> parameters() const override;
   using Technique::render;

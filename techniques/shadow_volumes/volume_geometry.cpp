@@ -253,7 +253,7 @@ void appendVolume(const WeldedMesh& mesh, int32_t meshId, const ExtrusionLight& 
     geometry.capSource.push_back({meshId, int32_t(mesh.sourceTriangle[t])});
     if (caps == Caps::LightAndDark && !light.directional) {
       geometry.caps.insert(geometry.caps.end(), {far(tri[0]), far(tri[2]), far(tri[1])});
-      geometry.capSource.push_back({-1, -1});
+      geometry.capSource.push_back({-2, -2});
     }
   }
 }

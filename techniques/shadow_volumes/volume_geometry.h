@@ -109,7 +109,8 @@ struct VolumeGeometry {
   std::vector<int> sideSteps;   // repeatMultiples false: per side triangle, its quad's multiplicity
   std::vector<uint32_t> caps;   // triangle list: light and dark caps
   // Per cap triangle: the mesh id and source triangle of a light cap (the
-  // surface it lies on), {-1, -1} for a dark cap.
+  // surface it lies on); {-2, -2} for a dark cap (no pixel, not even the
+  // background's -1, has it).
   std::vector<std::array<int32_t, 2>> capSource;
   int64_t sideQuadCount = 0;    // quads drawn, multiplicities included
 };
