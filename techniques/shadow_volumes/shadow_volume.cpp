@@ -63,10 +63,10 @@ raster::RenderState stencilPassState(bool zfail) {
   state.depth.testEnabled = true;
   state.depth.func = raster::CompareFunc::Less;
   state.depth.writeMask = false;
-  // Depth clamp turns off far clipping (the volumes reach infinity); it
-  // turns off near clipping too, but geometry is then cut only at w > 0,
-  // whose new vertices lose w's sign to rounding: the user clip plane 0 is
-  // the near plane again (see drawVolume).
+  // Depth clamp turns off far clipping (the volumes reach infinity) and
+  // near clipping; geometry cut only at w > 0 gets new vertices whose w
+  // lost its sign to rounding, so user clip plane 0 cuts it just in front
+  // of the eye (see drawVolume).
   state.depth.clamp = true;
   state.clipDistanceEnabled = 1;
   state.colorMask = {false, false, false, false};
@@ -148,21 +148,25 @@ uint8_t stencilClearValue(std::span<const volumes::WeldedMesh> meshes, const Lig
   return uint8_t(unsigned(count) & 0xFFu);  // the stencil counts modulo 256
 }
 
-// Draws volume triangles from the camera; clip distance 0 is the near
-// plane computed as the clipper computes it for the G-buffer (z + w, GL's
-// -1..1 depth mode), so a cap cut by it is cut at the same vertices.
+// Draws volume triangles from the camera. Clip distance 0 keeps clip w >=
+// near / 1000 (view depth): next to the eye, so that z-pass counts from
+// (almost) the eye point, where its correction is computed, instead of the
+// near plane (a volume face between the eye and the near plane cut the
+// count over half of zdm2's screen); far enough from w = 0 that clipping's
+// float rounding (about 2^-23 of the larger |w| of an edge) cannot flip w's
+// sign for scenes within 8000 near distances of the eye. z-fail ignores
+// what lies in front of the surface, so it does not mind either plane.
 void drawVolume(raster::Rasterizer& rasterizer, raster::Framebuffer& target, const volumes::VolumeGeometry& geometry,
-                std::span<const uint32_t> indices, const glm::mat4& clipFromWorld, const raster::RenderState& state,
-                raster::FragmentShader fragmentShader = {}) {
+                std::span<const uint32_t> indices, const glm::mat4& clipFromWorld, float eyePlaneW,
+                const raster::RenderState& state, raster::FragmentShader fragmentShader = {}) {
   if (indices.empty()) return;
   raster::DrawCall call;
   call.state = state;
   call.vertexCount = uint32_t(geometry.vertices.size());
   call.indices = indices;
-  static_assert(raster::DepthMode{} == raster::DepthMode::NegativeOneToOne);
-  call.vertexShader = [&geometry, clipFromWorld](uint32_t i, raster::VertexOut& out) {
+  call.vertexShader = [&geometry, clipFromWorld, eyePlaneW](uint32_t i, raster::VertexOut& out) {
     out.clip = clipFromWorld * geometry.vertices[i];
-    out.clipDistance[0] = out.clip.z + out.clip.w;
+    out.clipDistance[0] = out.clip.w - eyePlaneW;
   };
   call.shaderMayDiscard = bool(fragmentShader);
   call.fragmentShader = std::move(fragmentShader);
@@ -237,6 +241,7 @@ void countVolumes(RenderContext& context, const FrameRequest& request, std::span
   fill.zfailMeshes += volumes.zfailMeshes;
   fill.sideQuads += volumes.zpass.sideQuadCount + volumes.zfail.sideQuadCount;
   const glm::mat4 clipFromWorld = cameraClipFromWorld(request);
+  const float eyePlaneW = 1e-3f * request.camera.nearPlane;
   raster::Rasterizer& rasterizer = context.rasterizer;
   auto each = [&](const std::function<void(const volumes::VolumeGeometry&, bool zfail)>& body) {
     body(volumes.zpass, false);
@@ -246,20 +251,22 @@ void countVolumes(RenderContext& context, const FrameRequest& request, std::span
   measured(rasterizer, fill.sideFragments, fill.stencilWrites, [&] {
     each([&](const volumes::VolumeGeometry& g, bool zfail) {
       if (!s.addK) {
-        drawVolume(rasterizer, gbuffer, g, g.sides, clipFromWorld, stencilPassState(zfail));
+        drawVolume(rasterizer, gbuffer, g, g.sides, clipFromWorld, eyePlaneW, stencilPassState(zfail));
         return;
       }
       // One draw per multiplicity k, each fragment stepping the stencil by k.
       for (auto& [k, indices] : sidesByMultiplicity(g)) {
         raster::RenderState state = stencilPassState(zfail);
         state.stencil.front.opValue = state.stencil.back.opValue = uint8_t(k & 0xFF);  // counts are modulo 256
-        drawVolume(rasterizer, gbuffer, g, sidesByStep.emplace_back(std::move(indices)), clipFromWorld, state);
+        drawVolume(rasterizer, gbuffer, g, sidesByStep.emplace_back(std::move(indices)), clipFromWorld, eyePlaneW,
+                   state);
       }
     });
   });
   measured(rasterizer, fill.capFragments, fill.stencilWrites, [&] {
     each([&](const volumes::VolumeGeometry& g, bool zfail) {
-      drawVolume(rasterizer, gbuffer, g, g.caps, clipFromWorld, stencilPassState(zfail), capFragments(g, frame, false));
+      drawVolume(rasterizer, gbuffer, g, g.caps, clipFromWorld, eyePlaneW, stencilPassState(zfail),
+                 capFragments(g, frame, false));
     });
   });
   // The own-triangle draw repeats the caps' coverage: its fill is not the
@@ -267,7 +274,8 @@ void countVolumes(RenderContext& context, const FrameRequest& request, std::span
   int64_t ownCovered = 0;
   measured(rasterizer, ownCovered, fill.stencilWrites, [&] {
     each([&](const volumes::VolumeGeometry& g, bool zfail) {
-      drawVolume(rasterizer, gbuffer, g, g.caps, clipFromWorld, ownCapState(zfail), capFragments(g, frame, true));
+      drawVolume(rasterizer, gbuffer, g, g.caps, clipFromWorld, eyePlaneW, ownCapState(zfail),
+                 capFragments(g, frame, true));
     });
   });
 }

@@ -12,7 +12,7 @@
 //   3. Stencil pass into the G-buffer's depth/stencil: depth test LESS on,
 //      depth and colour writes off, no culling, depth clamp on (no far
 //      clipping, depth clamped to [0, 1]: the volumes reach infinity) with
-//      user clip plane 0 at the near plane (depth clamp also drops near
+//      user clip plane 0 at view depth near/1000 (depth clamp also drops near
 //      clipping, and cutting at w > 0 instead loses w's sign to rounding),
 //      one draw of every side quad through the separate front/back state:
 //        zpass  front faces INCR_WRAP, back faces DECR_WRAP on depth pass
@@ -34,9 +34,10 @@
 // offers the same choice): the counts are z-fail's, without the dark caps of
 // the volumes that stay clear of the near plane, and no eye correction.
 // renderShadowVolumes returns the fill (fragments covered by sides and caps).
-// z-pass counts from the near plane: the eye correction (volumes holding the
-// eye point) is exact unless a volume face passes between the eye and the
-// near plane.
+// z-pass counts from view depth near/1000, not from the near plane: the eye
+// correction (volumes holding the eye point) is then exact unless a volume
+// face passes within near/1000 of the eye (with the near plane, a face
+// between the eye and it made 8.6 % of zdm2's inside view false).
 // Frame::stencil holds light 0's stencil: the light the Embree truth counts
 // crossings for (pipeline/truth/ground_truth.h). Expected counts per volume
 // mode for `shadowlab diff --stencil-count`: triangles and silhouette

@@ -260,6 +260,15 @@ std::vector<std::string> settings(const char* counting, const char* volume, cons
           std::string("eye_correction=") + eyeCorrection};
 }
 
+ShadowVolumeFill fillOf(const Scene& scene, const std::vector<std::string>& sets, Frame& frame,
+                        const Camera* camera = nullptr) {
+  const Technique* technique = findTechnique("shadow-volume");
+  FrameRequest request = test::smallRequest(scene, 160, 100);
+  if (camera) request.camera = *camera;
+  RenderContext context({2, 32});
+  return renderShadowVolumes(context, request, technique->parse(sets), frame);
+}
+
 // Every tolerance of these tests: a pixel whose shadow ray grazes a volume
 // edge (a shadow boundary) may be decided one way by the rasterizer's fill
 // rule on the volume's faces and the other way by Embree's watertight ray
@@ -339,6 +348,27 @@ TEST(ShadowVolume, EyeInsideAVolume) {
                           std::string("zpass corrected ") + volume);
     expectMatchesTheTruth(judge(square.scene, settings("zfail", volume, "0"), 0, expectedFor(volume), &camera),
                           std::string("zfail ") + volume);
+  }
+}
+
+// The eye just outside the occluder's volume, the near plane (0.5 ahead)
+// partly inside it: a z-pass count that started at the near plane would be
+// off by one where the near plane is in the volume; counting from next to
+// the eye keeps the eye correction (0 here) exact. z-fail does not care.
+TEST(ShadowVolume, NearPlaneInAVolumeThatTheEyeIsNotIn) {
+  const test::SquareOccluderScene square;
+  Camera camera = square.scene.cameras.front();
+  camera.eye = {1.5f, 0.5f, 0.0f};  // its ray to the light passes 0.1 beside the box
+  camera.target = {-3.0f, 0.0f, 0.5f};
+  camera.nearPlane = 0.5f;
+  const volumes::WeldedMesh box = welded(square.scene.meshes[size_t(test::SquareOccluderScene::kOccluder)]);
+  const volumes::ExtrusionLight sun = volumes::extrusionLightOf(square.scene.lights[0]);
+  ASSERT_EQ(volumes::volumesContaining(box, sun, VolumeMode::General, glm::dvec3(camera.eye)), 0);
+  Frame frame;
+  EXPECT_EQ(fillOf(square.scene, settings("mixed", "general"), frame, &camera).zfailMeshes, 1);  // it reaches the near plane
+  for (const char* counting : {"zpass", "zfail"}) {
+    expectMatchesTheTruth(judge(square.scene, settings(counting, "general"), 0, expectedFor("general"), &camera),
+                          counting);
   }
 }
 
@@ -427,14 +457,6 @@ TEST(ShadowVolumeGeometry, WhichVolumesMayReachTheNearRectangle) {
   EXPECT_FALSE(volumes::volumeMayReachRectangle(behind.first, behind.second, sun, rectangle));
 }
 
-ShadowVolumeFill fillOf(const Scene& scene, const std::vector<std::string>& sets, Frame& frame,
-                        const Camera* camera = nullptr) {
-  const Technique* technique = findTechnique("shadow-volume");
-  FrameRequest request = test::smallRequest(scene, 160, 100);
-  if (camera) request.camera = *camera;
-  RenderContext context({2, 32});
-  return renderShadowVolumes(context, request, technique->parse(sets), frame);
-}
 
 // Mixed counting: the same counts as z-fail, with the dark caps of the
 // volumes that cannot reach the near plane left out.
