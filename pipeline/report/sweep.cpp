@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -53,7 +54,12 @@ ParameterRange parseParameterRange(const std::string& text) {
   if (steps.empty() || error != std::errc() || end != steps.data() + steps.size() || count < 2 || count > 10000)
     throw std::invalid_argument("--param '" + text + "': STEPS must be an integer in [2, 10000]");
   if (from == to) throw std::invalid_argument("--param '" + text + "': FROM equals TO");
-  for (int i = 0; i < count; ++i) r.values.push_back(from + (to - from) * double(i) / double(count - 1));
+  // Each step rounded to 12 significant digits, so that 0:0.1:11 gives 0.03
+  // (what a person types and reads), not 0.030000000000000006.
+  for (int i = 0; i < count; ++i) {
+    const double exact = from + (to - from) * double(i) / double(count - 1);
+    r.values.push_back(std::stod(fmt::format("{:.12g}", exact)));
+  }
   return r;
 }
 

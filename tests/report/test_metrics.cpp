@@ -85,6 +85,7 @@ TEST(Sweep, ParsesRanges) {
   EXPECT_EQ(parameterText(r.value(0)), "-8");
   EXPECT_EQ(parameterText(r.value(1)), "-6");
   EXPECT_EQ(parameterText(r.value(4)), "0");
+  EXPECT_EQ(parameterText(parseParameterRange("k=0:0.1:11").value(3)), "0.03");
   EXPECT_EQ(parameterText(0.25), "0.25");
   EXPECT_EQ(parameterText(1024.0), "1024");
   for (const char* bad : {"offset_units", "=1:2:3", "k=1:2", "k=1:2:3:4", "k=a:2:3", "k=1:2:1", "k=1:2:x", "k=1:1:3",
