@@ -329,13 +329,13 @@ bool volumeMayReachRectangle(const glm::dvec3& lo, const glm::dvec3& hi, const E
   if (glm::dot(baseNormal, towardsLight) == 0.0) return true;  // the light is in the rectangle's plane
   std::array<Plane, 5> planes;
   planes[0] = planeFacingAway(baseNormal, corners[0], inside);
-  for (int i = 0; i < 4; ++i) {
-    const glm::dvec3& a = corners[size_t(i)];
-    const glm::dvec3& b = corners[size_t((i + 1) % 4)];
+  for (size_t i = 0; i < 4; ++i) {
+    const glm::dvec3& a = corners[i];
+    const glm::dvec3& b = corners[(i + 1) % 4];
     const glm::dvec3 normal =
         light.directional ? glm::cross(b - a, towardsLight) : glm::cross(a - light.position, b - light.position);
     if (glm::dot(normal, normal) == 0.0) return true;
-    planes[size_t(i + 1)] = planeFacingAway(normal, a, inside);
+    planes[i + 1] = planeFacingAway(normal, a, inside);
   }
   for (const Plane& plane : planes)
     if (boxOutside(plane, lo, hi)) return false;
