@@ -48,7 +48,7 @@ TEST(WorkerPool, ManyLoopsInARowSeeEachOthersResults) {
 
 TEST(WorkerPool, UsesMoreThanOneThreadWhenAsked) {
   WorkerPool pool(3);
-  std::vector<std::thread::id> ids(64);
+  std::vector<std::thread::id> ids(3);
   // Every body waits until three distinct threads have arrived, so the loop
   // can only finish if the pool really runs three at once.
   std::atomic<int> arrived{0};
@@ -89,7 +89,9 @@ TEST(WorkerPool, NestedLoopRunsInlineWithoutDeadlock) {
       EXPECT_EQ(std::this_thread::get_id(), thread);
       runs[i * 16 + j].fetch_add(1);
     });
-    inner.parallelFor(1, [&](size_t) { EXPECT_EQ(std::this_thread::get_id(), thread); });
+    // Another pool's loop inside a body runs inline too (a count of 1 would
+    // run inline anyway, so several indices).
+    inner.parallelFor(4, [&](size_t) { EXPECT_EQ(std::this_thread::get_id(), thread); });
   });
   for (const auto& r : runs) EXPECT_EQ(r.load(), 1);
 }
