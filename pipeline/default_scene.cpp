@@ -139,4 +139,108 @@ Scene makeDefaultScene() {
   return scene;
 }
 
+// ---- Shadow-volume scenes ----------------------------------------------------------
+
+namespace {
+
+// The sun both volume scenes share the set-up of: a directional light along
+// `direction`, placed far up its ray for the techniques that need a position.
+Light sunAlong(glm::vec3 direction) {
+  Light sun;
+  sun.type = Light::Type::Directional;
+  sun.name = "sun";
+  sun.direction = glm::normalize(direction);
+  sun.position = -20.0f * sun.direction;
+  return sun;
+}
+
+Camera cameraAt(glm::vec3 eye, glm::vec3 target, float fovYDegrees) {
+  Camera camera;
+  camera.eye = eye;
+  camera.target = target;
+  camera.fovYDegrees = fovYDegrees;
+  camera.nearPlane = 0.1f;
+  camera.farPlane = 100.0f;
+  camera.source = "default";
+  return camera;
+}
+
+}  // namespace
+
+Scene makeOpenMeshScene() {
+  Scene scene;
+  enum : int { kGround, kRed, kBlue, kYellow };
+  scene.materials = {material("ground", {0.7f, 0.7f, 0.7f}), material("red", {0.8f, 0.2f, 0.1f}),
+                     material("blue", {0.2f, 0.4f, 0.9f}), material("yellow", {0.9f, 0.8f, 0.2f}, true)};
+  MeshInstance ground = namedMesh("ground", kGround);
+  addFace(ground, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}, 40.0f, 40.0f);
+  // Single-sided, facing down, away from the sun: it casts, but has no
+  // light-facing triangle for a silhouette volume to start from.
+  MeshInstance unlit = namedMesh("unlit_quad", kRed);
+  addFace(unlit, {-2.0f, 1.5f, 0.0f}, {0.0f, -1.0f, 0.0f}, {1.0f, 0.0f, 0.0f}, 1.0f, 1.0f);
+  // Three fins on the edge (1, 1.5, 0)-(4, 1.5, 0), tilted -50, 0 and 50
+  // degrees about it, each running the edge in the same direction: an edge
+  // of three light-facing triangles (non-manifold). Each fin has its own
+  // vertices (and normal); the edge's are equal bit for bit.
+  MeshInstance fan = namedMesh("fan", kBlue);
+  for (const float degrees : {-50.0f, 0.0f, 50.0f}) {
+    const float radians = glm::radians(degrees);
+    const uint32_t first = uint32_t(fan.positions.size());
+    fan.positions.insert(fan.positions.end(), {{1.0f, 1.5f, 0.0f},
+                                               {4.0f, 1.5f, 0.0f},
+                                               {1.0f, 1.5f + std::sin(radians), -std::cos(radians)}});
+    fan.normals.insert(fan.normals.end(), 3, glm::vec3(0.0f, std::cos(radians), std::sin(radians)));
+    fan.indices.insert(fan.indices.end(), {first, first + 1, first + 2});
+  }
+  MeshInstance openBox = namedMesh("open_box", kYellow);
+  addBoxFaces(openBox, {2.5f, 0.5f, 2.5f}, {0.6f, 0.5f, 0.6f}, false);
+  scene.meshes = {ground, unlit, fan, openBox};
+  scene.cameras = {cameraAt({0.0f, 9.0f, 7.0f}, {0.0f, 0.0f, -0.5f}, 45.0f)};
+  scene.lights = {sunAlong({0.3f, -1.0f, 0.2f})};
+  scene.updateBounds();
+  scene.log.push_back("built-in scene open-meshes");
+  return scene;
+}
+
+Scene makeNestedVolumesScene() {
+  Scene scene;
+  enum : int { kGround, kRed, kGreen, kOrange, kBlue };
+  scene.materials = {material("ground", {0.6f, 0.6f, 0.6f}), material("red", {0.8f, 0.15f, 0.1f}),
+                     material("green", {0.2f, 0.7f, 0.2f}), material("orange", {0.9f, 0.5f, 0.1f}),
+                     material("blue", {0.15f, 0.3f, 0.85f})};
+  MeshInstance ground = namedMesh("ground", kGround);
+  addFace(ground, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}, 15.0f, 15.0f);
+  // Two canopies over the eye (1.6 m up at the origin): the ray from the
+  // eye to the sun passes through both, so the eye is in two volumes.
+  MeshInstance canopyLow = namedMesh("canopy_low", kOrange);
+  addBoxFaces(canopyLow, {0.0f, 3.0f, -1.5f}, {2.0f, 0.2f, 3.0f}, true);
+  MeshInstance canopyHigh = namedMesh("canopy_high", kBlue);
+  addBoxFaces(canopyHigh, {0.5f, 5.0f, -1.0f}, {2.5f, 0.2f, 3.5f}, true);
+  // Nested: the pillar stands inside the shadow of the slab above it.
+  MeshInstance pillar = namedMesh("pillar", kGreen);
+  addBoxFaces(pillar, {4.0f, 1.0f, -5.0f}, {0.5f, 1.0f, 0.5f}, true);
+  MeshInstance slab = namedMesh("slab_over_pillar", kRed);
+  addBoxFaces(slab, {4.0f, 4.0f, -5.0f}, {1.5f, 0.2f, 1.5f}, true);
+  // Overlapping: two slabs whose shadows share part of their area.
+  MeshInstance overlapLow = namedMesh("overlap_low", kOrange);
+  addBoxFaces(overlapLow, {-4.0f, 1.5f, -5.0f}, {1.0f, 0.3f, 1.0f}, true);
+  MeshInstance overlapHigh = namedMesh("overlap_high", kBlue);
+  addBoxFaces(overlapHigh, {-3.0f, 3.0f, -4.4f}, {1.0f, 0.3f, 1.0f}, true);
+  scene.meshes = {ground, canopyLow, canopyHigh, pillar, slab, overlapLow, overlapHigh};
+  scene.cameras = {cameraAt({0.0f, 1.6f, 0.0f}, {0.0f, 0.2f, -6.0f}, 70.0f)};
+  scene.lights = {sunAlong({0.15f, -1.0f, 0.1f})};
+  scene.updateBounds();
+  scene.log.push_back("built-in scene nested-volumes");
+  return scene;
+}
+
+std::vector<std::string> builtinSceneNames() { return {"default", "open-meshes", "nested-volumes"}; }
+
+std::optional<Scene> makeBuiltinScene(std::string_view name) {
+  if (name == "default") return makeDefaultScene();
+  if (name == "open-meshes") return makeOpenMeshScene();
+  if (name == "nested-volumes") return makeNestedVolumesScene();
+  return std::nullopt;
+}
+
 }  // namespace sl

@@ -10,12 +10,36 @@
 // plus a camera ("default") looking at it from above and in front, a point
 // light and a directional light. Every triangle is counter-clockwise seen from
 // outside; closed meshes share vertex positions exactly along their edges.
+//
+// Two more built-in scenes, for the shadow volumes (`builtin:NAME` on the
+// command line):
+//   "open-meshes"     open and non-manifold casters under a sun: a
+//                     single-sided quad facing away from the light, a fan of
+//                     three fins sharing one edge, an open box (no top,
+//                     double-sided), over a 80 x 80 ground. Silhouette
+//                     volumes are wrong here; the general method is not.
+//   "nested-volumes"  a sun almost overhead and boxes whose volumes nest
+//                     (a pillar under a slab), overlap (two offset slabs),
+//                     and hold the camera: its default eye stands under two
+//                     stacked canopies, inside both of their volumes.
 #pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "pipeline/scene.h"
 
 namespace sl {
 
 Scene makeDefaultScene();
+Scene makeOpenMeshScene();
+Scene makeNestedVolumesScene();
+
+// "default", "open-meshes", "nested-volumes".
+std::vector<std::string> builtinSceneNames();
+// The built-in scene of that name; nullopt for an unknown name.
+std::optional<Scene> makeBuiltinScene(std::string_view name);
 
 }  // namespace sl

@@ -16,8 +16,13 @@ struct Frame {
   std::vector<glm::vec4> color;
   // Camera depth buffer (window depth in [0, 1], 1 where nothing was drawn).
   std::vector<float> depth;
-  // The raw stencil of the technique's final stencil pass (zeros if none).
+  // The raw stencil of the technique's stencil pass for the request's
+  // stencilLight (zeros if none).
   std::vector<uint8_t> stencil;
+  // Fill: fragments the stencil passes covered per pixel, summed over every
+  // light (the lecture's overdraw), when the request asked for it and the
+  // technique draws stencil passes; empty otherwise.
+  std::vector<uint32_t> stencilFill;
   // Light visibility per pixel and light, pixel-major: visibility[p * lightCount + l];
   // 1 lit, 0 shadowed, fractions for filtering techniques.
   std::vector<float> visibility;

@@ -147,6 +147,7 @@ void frameFromGBuffer(raster::Rasterizer& rasterizer, const raster::Framebuffer&
   frame.color.resize(pixels);
   frame.depth.assign(gbuffer.depth().begin(), gbuffer.depth().end());
   frame.stencil.assign(pixels, 0);
+  frame.stencilFill.clear();  // a technique with stencil passes fills it
   frame.visibility.assign(pixels * size_t(lightCount), 1.0f);
   frame.shadowCaster.clear();  // a technique that knows its casters fills it
   frame.position.resize(pixels);

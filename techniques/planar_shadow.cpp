@@ -204,9 +204,9 @@ void PlanarShadowTechnique::render(RenderContext& context, const FrameRequest& r
     }
     rasterizer.finish();
 
-    // Pass 3: visibility from the stencil; keep this light's stencil as the
-    // frame's, then reset the shadow marks for the next light.
-    frame.stencil = stencil;
+    // Pass 3: visibility from the stencil; keep the requested light's
+    // stencil as the frame's, then reset the shadow marks for the next light.
+    if (int(l) == request.stencilLight) frame.stencil = stencil;
     for (size_t p = 0; p < stencil.size(); ++p) {
       if (stencil[p] == kShadowMark) {
         frame.visibility[p * lightCount + l] = 0.0f;
@@ -214,7 +214,7 @@ void PlanarShadowTechnique::render(RenderContext& context, const FrameRequest& r
       }
     }
   }
-  if (lightCount == 0) frame.stencil = stencil;
+  if (size_t(request.stencilLight) >= lightCount) frame.stencil = stencil;
   shadeLambert(rasterizer, gbuffer, request.lights, frame);
   drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
 }

@@ -53,6 +53,12 @@ struct FrameRequest {
   // Fill Frame::shadowCaster when the technique can (diagnostics: the diff
   // report tells acne from other false shadow by it; costs a color target).
   bool recordShadowCasters = false;
+  // Fill Frame::stencilFill when the technique draws stencil passes
+  // (diagnostics: the report's fill heat map; costs a shader per fragment).
+  bool recordStencilFill = false;
+  // The light whose final stencil Frame::stencil keeps (the one the truth
+  // counts crossings for and the diff judges).
+  int stencilLight = 0;
 };
 
 class Technique {

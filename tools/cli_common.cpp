@@ -15,7 +15,9 @@ namespace sl::cli {
 void printNote(const std::string& line) { std::cerr << "shadowlab: note: " << line << "\n"; }
 
 void addViewFlags(CLI::App& command, ViewFlags& flags) {
-  command.add_option("scene", flags.scenePath, "glTF 2.0 scene (.gltf or .glb); default: the built-in scene");
+  command.add_option("scene", flags.scenePath,
+                     "glTF 2.0 scene (.gltf or .glb), or builtin:NAME (default, open-meshes, nested-volumes); "
+                     "default: the built-in default scene");
   command.add_option("--width", flags.width, "image width in pixels")->capture_default_str();
   command.add_option("--height", flags.height, "image height in pixels")->capture_default_str();
   command.add_option("--eye", flags.eye, "camera position X,Y,Z (world units)");
@@ -87,8 +89,27 @@ Light parseLight(const std::string& text) {
   return light;
 }
 
+namespace {
+
+// "builtin:NAME" names a scene made in code (pipeline/default_scene.h); the
+// prefix wins over a file of that name.
+constexpr std::string_view kBuiltinPrefix = "builtin:";
+
+Scene builtinScene(std::string_view name) {
+  if (std::optional<Scene> scene = makeBuiltinScene(name)) return std::move(*scene);
+  std::string names;
+  for (const std::string& known : builtinSceneNames()) names += (names.empty() ? "" : ", ") + known;
+  throw UsageError("unknown built-in scene '" + std::string(name) + "' (" + names + ")");
+}
+
+}  // namespace
+
+bool isBuiltinScene(const std::string& scenePath) { return scenePath.starts_with(kBuiltinPrefix); }
+
 Scene loadScene(const ViewFlags& flags) {
-  Scene scene = flags.scenePath.empty() ? makeDefaultScene() : loadGltf(flags.scenePath);
+  Scene scene = flags.scenePath.empty()              ? makeDefaultScene()
+                : isBuiltinScene(flags.scenePath) ? builtinScene(std::string_view(flags.scenePath).substr(kBuiltinPrefix.size()))
+                                                  : loadGltf(flags.scenePath);
   addDefaultViewAndLights(scene);
   return scene;
 }

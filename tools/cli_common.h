@@ -21,7 +21,7 @@ struct UsageError : std::runtime_error {
 
 // The flags that choose what is seen and how it is lit.
 struct ViewFlags {
-  std::string scenePath;  // empty: the built-in default scene
+  std::string scenePath;  // empty: the built-in default scene; "builtin:NAME": another built-in one
   int width = 1280, height = 720;
   std::string eye, target, up;  // "X,Y,Z"
   std::optional<float> fovDegrees, nearPlane, farPlane;
@@ -36,6 +36,8 @@ void addViewFlags(CLI::App& command, ViewFlags& flags);
 // printSceneNotes once the command has succeeded, so that a failing command
 // prints exactly one line.
 Scene loadScene(const ViewFlags& flags);
+// Whether the scene argument is "builtin:NAME" rather than a file.
+bool isBuiltinScene(const std::string& scenePath);
 void printSceneNotes(const Scene& scene);
 
 // The request a technique renders: the scene's first camera unless flags

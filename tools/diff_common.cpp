@@ -75,11 +75,13 @@ DiffSession::DiffSession(const JudgeFlags& flags,
   request_ = makeRequest(scene_, flags.view);
   request_.scene = &scene_;
   request_.recordShadowCasters = true;  // lets the report tell acne from other false shadow
+  request_.recordStencilFill = true;    // the report's fill heat map
   if (request_.lights.empty()) throw UsageError("the scene has no light to judge");
   if (flags.judgeLight < 0 || size_t(flags.judgeLight) >= request_.lights.size())
     throw UsageError("--judge-light " + std::to_string(flags.judgeLight) + ": the scene has " +
                      std::to_string(request_.lights.size()) + " light(s)");
   classifyOptions_.light = flags.judgeLight;
+  request_.stencilLight = flags.judgeLight;  // the stencil the truth's crossings check
   classifyOptions_.aliasingRadius = flags.aliasingRadius;
   classifyOptions_.contactDistance = report::contactDistanceFor(scene_, flags.contactFraction);
   classifyOptions_.expectedStencil = report::expectedStencilByName(flags.stencilCounting);
@@ -103,6 +105,7 @@ report::DiffView DiffSession::run(const Technique& technique, const std::vector<
     truth::TruthOptions options;
     options.threads = flags_.view.threads;
     options.crossings = true;
+    options.crossingsLight = flags_.judgeLight;
     options.lightRadius = lightRadius_;
     options.areaSamples = flags_.areaSamples;
     truthLightRadius_ = lightRadius_;
@@ -130,6 +133,8 @@ report::DiffView DiffSession::run(const Technique& technique, const std::vector<
   m.stencilCounting = flags_.stencilCounting == "none" ? "" : flags_.stencilCounting;
   m.truthRays = truth_->raysCast;
   report::setFigures(m, view.classification);
+  m.stencilFill = report::stencilFillOf(frame.stencilFill);
+  view.stencilFill = frame.stencilFill;
 
   // Step 4: the pictures. The truth image is the technique's own G-buffer
   // shaded with the truth's visibility, so the two differ in shadows alone.
@@ -166,6 +171,7 @@ void writeDiffReport(const fs::path& folder, const report::DiffView& view) {
   writePng(folder / "technique.png", view.technique);
   writePng(folder / "truth.png", view.truth);
   writePng(folder / "errors.png", report::errorMap(view.classification, view.technique));
+  if (!view.stencilFill.empty()) writePng(folder / "fill.png", report::fillHeatMap(view.stencilFill, view.technique));
   writeTextFile(folder / "metrics.json", toJson(view.metrics).dump(2) + "\n");
   // The page last: once it is there, everything it describes is too.
   writeTextFile(folder / "index.html", report::diffPage(view));

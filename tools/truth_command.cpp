@@ -5,7 +5,7 @@
 // Outputs in DIR (created when missing, if its parent exists):
 //   visibility.exr  one channel per light ("Y" for one, else "light0"...):
 //                   1 lit, 0 shadowed, the fraction for area lights
-//   crossings.exr   first light: light-facing, away-facing, total crossings
+//   crossings.exr   the --crossings-light: light-facing, away-facing, total crossings
 //   primary.exr     1 where Embree and the rasterizer see different surfaces
 //   summary.json    scene, camera, lights, options, pixel counts, rays: the
 //                   same bytes for any thread count and run
@@ -37,6 +37,7 @@ struct TruthFlags {
   float lightRadius = 0.0f;
   int areaSamples = 16;
   uint32_t seed = 1;
+  int crossingsLight = 0;
 };
 
 // The output folder: an existing folder, or a missing one whose parent
@@ -127,6 +128,9 @@ int runTruth(const TruthFlags& flags) {
   const Scene scene = loadScene(flags.view);
   const FrameRequest request = makeRequest(scene, flags.view);
   if (request.lights.empty()) throw UsageError("the scene has no light (add one with --light)");
+  if (flags.crossingsLight < 0 || size_t(flags.crossingsLight) >= request.lights.size())
+    throw UsageError("--crossings-light " + std::to_string(flags.crossingsLight) + ": the scene has " +
+                     std::to_string(request.lights.size()) + " light(s)");
   const Technique* unshadowed = findTechnique("unshadowed");
   RenderContext context({flags.view.threads, raster::kDefaultTileSize});
   const Frame frame = unshadowed->render(context, request, unshadowed->parse());
@@ -136,6 +140,7 @@ int runTruth(const TruthFlags& flags) {
   options.lightRadius = flags.lightRadius;
   options.areaSamples = flags.areaSamples;
   options.seed = flags.seed;
+  options.crossingsLight = flags.crossingsLight;
   options.threads = flags.view.threads;
   const auto buildStart = std::chrono::steady_clock::now();
   const truth::GroundTruth groundTruth(scene);
@@ -172,7 +177,8 @@ int runTruth(const TruthFlags& flags) {
       {"options",
        {{"light_radius", options.lightRadius},
         {"area_samples", options.areaSamples},
-        {"seed", options.seed}}},
+        {"seed", options.seed},
+        {"crossings_light", options.crossingsLight}}},
       {"counts", countsJson(frame, truth)},
       {"rays", truth.raysCast},
   };
@@ -208,6 +214,9 @@ Run addTruthCommand(CLI::App& app) {
   command->add_option("--area-samples", flags->areaSamples, "stratified samples per pixel and area light")
       ->capture_default_str();
   command->add_option("--seed", flags->seed, "seed of every random choice")->capture_default_str();
+  command->add_option("--crossings-light", flags->crossingsLight,
+                      "the light (index) whose shadow-volume crossings crossings.exr counts")
+      ->capture_default_str();
   return [command, flags] { return command->parsed() ? runTruth(*flags) : -1; };
 }
 

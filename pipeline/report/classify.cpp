@@ -122,6 +122,8 @@ Classification classify(const Frame& frame, const truth::TruthFrame& truth, std:
   if (options.expectedStencil &&
       (frame.stencil.size() != size_t(frame.width) * size_t(frame.height) || truth.crossingsLightFacing.empty()))
     throw std::invalid_argument("classify: a stencil check needs the frame's stencil and the truth's crossings");
+  if (options.expectedStencil && truth.crossingsLight != options.light)
+    throw std::invalid_argument("classify: the truth counted crossings for another light than the judged one");
   const size_t pixels = size_t(frame.width) * size_t(frame.height);
   const size_t lightCount = size_t(frame.lightCount), l = size_t(options.light);
   const Light& light = lights[l];

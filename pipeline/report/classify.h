@@ -88,7 +88,7 @@ const char* pixelClassName(PixelClass c);  // "false_shadow_acne", ...
 inline bool isFalse(PixelClass c) { return c >= PixelClass::FalseShadowAcne && c <= PixelClass::FalseLightOther; }
 
 // The count a correct stencil holds at pixel p, from the truth's crossings
-// of the segment point -> first light.
+// of the segment point -> the judged light (TruthOptions::crossingsLight).
 using ExpectedStencil = std::function<int(const truth::TruthFrame& truth, size_t pixel)>;
 // Silhouette shadow volumes of closed occluders (z-pass with the eye outside
 // every volume, and z-fail): one per occluder passed through, the

@@ -150,7 +150,18 @@ std::string diffSection(const DiffView& view) {
   html += "</div>\n<h2>Errors</h2>\n<div class=\"grid\">\n";
   html += figure(errors, "error class", legend(classLegend()));
   html += figure(causes, "cause of each false pixel", legend(causeLegend()));
-  html += "</div>\n<h2>Worst regions</h2>\n" + cropsHtml(view, errors);
+  html += "</div>\n";
+  if (m.stencilFill && view.stencilFill.size() == view.technique.rgba.size() / 4) {
+    // The lecture's overdraw: where the volumes' faces pile up.
+    html += "<h2>Stencil fill</h2>\n<div class=\"grid\">\n";
+    html += figure(fillHeatMap(view.stencilFill, view.technique),
+                   fmt::format("stencil fragments per pixel, every light: {} in all, {:.3f} per pixel on average, {} "
+                               "at most",
+                               m.stencilFill->fragments, m.stencilFill->perPixel, m.stencilFill->maxPerPixel),
+                   legend(fillLegend()));
+    html += "</div>\n";
+  }
+  html += "<h2>Worst regions</h2>\n" + cropsHtml(view, errors);
   html += "<h2>Metrics</h2>\n" + metricsTableHtml(m);
   return html;
 }

@@ -20,6 +20,7 @@ struct DiffView {
   DiffMetrics metrics;
   ImageRgba8 technique, truth;  // the technique's frame; the same G-buffer shaded with the truth's visibility
   Classification classification;
+  std::vector<uint32_t> stencilFill;  // Frame::stencilFill; empty without stencil passes
 };
 
 // The body of a diff: images, error maps with legends, the worst tiles

@@ -1,5 +1,6 @@
 #include "pipeline/report/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -14,6 +15,17 @@ bool DiffMetrics::passed() const {
   if (counts.falsePercent() > failPercent) return false;
   if (failCountErrors && stencilCountErrors > *failCountErrors) return false;
   return true;
+}
+
+std::optional<StencilFill> stencilFillOf(const std::vector<uint32_t>& fill) {
+  if (fill.empty()) return std::nullopt;
+  StencilFill figures;
+  for (const uint32_t n : fill) {
+    figures.fragments += int64_t(n);
+    figures.maxPerPixel = std::max(figures.maxPerPixel, n);
+  }
+  figures.perPixel = double(figures.fragments) / double(fill.size());
+  return figures;
 }
 
 void setFigures(DiffMetrics& metrics, const Classification& classification) {
@@ -35,6 +47,8 @@ std::vector<ComparisonFigure> comparisonFigures(const DiffMetrics& metrics) {
       {"other false light", "false_light_other", double(c.falseLightOther), 0},
       {"aliasing", "aliasing", double(c.aliasing()), 0},
       {"visibility MAE", "visibility_mae", metrics.visibilityMae, 5},
+      {"stencil fill per pixel", "stencil_fill_per_pixel", metrics.stencilFill ? metrics.stencilFill->perPixel : 0.0,
+       3},
   };
 }
 
@@ -155,6 +169,13 @@ Json toJson(const DiffMetrics& m) {
   Json histogram = Json::object();
   for (const auto& [difference, pixels] : m.stencilErrorHistogram) histogram[std::to_string(difference)] = pixels;
   stencil["histogram"] = histogram;
+  if (m.stencilFill) {
+    stencil["fill"] = {{"fragments", m.stencilFill->fragments},
+                       {"per_pixel", m.stencilFill->perPixel},
+                       {"max_per_pixel", m.stencilFill->maxPerPixel}};
+  } else {
+    stencil["fill"] = nullptr;
+  }
   j["truth_rays"] = m.truthRays;
   Json& verdict = j["verdict"];
   verdict["fail_percent"] = number(m.failPercent);
@@ -200,6 +221,10 @@ DiffMetrics metricsFromJson(const Json& j) {
   m.stencilCountErrors = stencil.at("count_errors").get<int64_t>();
   for (const auto& [difference, pixels] : stencil.at("histogram").items())
     m.stencilErrorHistogram[std::stoi(difference)] = pixels.get<int64_t>();
+  if (const Json& fill = stencil.at("fill"); !fill.is_null()) {
+    m.stencilFill = StencilFill{fill.at("fragments").get<int64_t>(), fill.at("per_pixel").get<double>(),
+                                fill.at("max_per_pixel").get<uint32_t>()};
+  }
   m.truthRays = j.at("truth_rays").get<uint64_t>();
   const Json& verdict = j.at("verdict");
   m.failPercent = readNumber(verdict.at("fail_percent"));
@@ -248,6 +273,11 @@ std::vector<std::pair<std::string, std::string>> metricsTable(const DiffMetrics&
       histogram += fmt::format("{}{:+d}: {}", histogram.empty() ? "" : ", ", difference, pixels);
     rows.emplace_back("stencil count errors (" + m.stencilCounting + ")", std::to_string(m.stencilCountErrors));
     rows.emplace_back("stencil - expected histogram", histogram);
+  }
+  if (m.stencilFill) {
+    rows.emplace_back("stencil fill: fragments (every light)", std::to_string(m.stencilFill->fragments));
+    rows.emplace_back("stencil fill per pixel: mean / max",
+                      fmt::format("{:.3f} / {}", m.stencilFill->perPixel, m.stencilFill->maxPerPixel));
   }
   rows.emplace_back("aliasing radius / contact distance",
                     fmt::format("{} px / {:g} world units", m.aliasingRadius, m.contactDistance));

@@ -21,6 +21,17 @@
 
 namespace sl::report {
 
+// The stencil passes' fill (Frame::stencilFill): fragments covered per pixel,
+// every light summed. The lecture's overdraw problem, as figures.
+struct StencilFill {
+  int64_t fragments = 0;      // over the whole frame
+  double perPixel = 0.0;      // the mean over every pixel of the frame
+  uint32_t maxPerPixel = 0;
+  bool operator==(const StencilFill&) const = default;
+};
+// The figures of a per-pixel fill; nullopt for an empty one (no stencil passes).
+std::optional<StencilFill> stencilFillOf(const std::vector<uint32_t>& fill);
+
 struct DiffMetrics {
   // What was diffed.
   std::string scene;  // the glTF path, or "built-in default scene"
@@ -43,6 +54,7 @@ struct DiffMetrics {
   bool stencilChecked = false;
   std::map<int, int64_t> stencilErrorHistogram;
   int64_t stencilCountErrors = 0;
+  std::optional<StencilFill> stencilFill;  // techniques with stencil passes
   uint64_t truthRays = 0;
 
   // The verdict (exit status 1 when not passed).

@@ -93,6 +93,45 @@ std::vector<LegendEntry> causeLegend() {
           LegendEntry{"correct (the image, grey)", 120, 120, 120}};
 }
 
+// ---- Fill heat map ----------------------------------------------------------------
+
+namespace {
+
+// Bands of fragments per pixel: 1, 2-3, 4-7, ..., 128 and more (a viridis-
+// like ramp, dark blue to yellow, then red for the last band).
+constexpr std::array<Rgb, 8> kFillBandColor = {{
+    {40, 30, 110}, {40, 70, 150}, {30, 115, 160}, {30, 155, 140},
+    {80, 190, 100}, {170, 215, 50}, {250, 230, 30}, {235, 40, 30},
+}};
+
+size_t fillBand(uint32_t fragments) {
+  size_t band = 0;
+  while (band + 1 < kFillBandColor.size() && (fragments >> (band + 1)) != 0) ++band;
+  return band;
+}
+
+}  // namespace
+
+ImageRgba8 fillHeatMap(const std::vector<uint32_t>& fill, const ImageRgba8& techniqueImage) {
+  ImageRgba8 image{techniqueImage.width, techniqueImage.height, std::vector<uint8_t>(techniqueImage.rgba.size())};
+  for (size_t p = 0; p < fill.size(); ++p)
+    put(image, p, fill[p] == 0 ? dimmedGrey(techniqueImage, p) : kFillBandColor[fillBand(fill[p])]);
+  return image;
+}
+
+std::vector<LegendEntry> fillLegend() {
+  std::vector<LegendEntry> entries;
+  for (size_t band = 0; band < kFillBandColor.size(); ++band) {
+    const uint32_t lo = 1u << band, hi = (2u << band) - 1;
+    const std::string label = band + 1 == kFillBandColor.size() ? std::to_string(lo) + " or more"
+                              : lo == hi                          ? std::to_string(lo)
+                                                                  : std::to_string(lo) + " to " + std::to_string(hi);
+    entries.push_back({label + " fragments", kFillBandColor[band][0], kFillBandColor[band][1], kFillBandColor[band][2]});
+  }
+  entries.push_back({"none (the image, grey)", 120, 120, 120});
+  return entries;
+}
+
 // ---- Worst tiles -----------------------------------------------------------------
 
 std::vector<Tile> worstTiles(const Classification& classification, int tileSize, int count) {

@@ -29,6 +29,12 @@ std::vector<LegendEntry> classLegend();
 ImageRgba8 causeMap(const Classification& classification, const ImageRgba8& techniqueImage);
 std::vector<LegendEntry> causeLegend();
 
+// The stencil fill per pixel (Frame::stencilFill) as a heat map: one colour
+// per power-of-two band of fragments (fillLegend()), pixels with none as
+// the technique's image in dimmed grey.
+ImageRgba8 fillHeatMap(const std::vector<uint32_t>& fill, const ImageRgba8& techniqueImage);
+std::vector<LegendEntry> fillLegend();
+
 struct Tile {
   int x = 0, y = 0, width = 0, height = 0;
   int64_t falsePixels = 0;

@@ -139,6 +139,7 @@ TruthFrame TruthFrame::allLit(int width, int height, int lightCount) {
   truth.blockerDistance.assign(slots, 0.0f);
   truth.crossingsLightFacing.assign(pixels, 0);
   truth.crossingsAwayFacing.assign(pixels, 0);
+  truth.crossingsLight = lightCount > 0 ? 0 : -1;  // zero crossings, counted for light 0
   truth.primaryMismatch.assign(pixels, 0);
   return truth;
 }
@@ -157,7 +158,9 @@ TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::s
   std::vector<uint64_t> raysPerRow(size_t(height), 0);
 
   const CameraRays cameraRays(camera, width, height);
-  const bool countCrossings = options.crossings && lightCount > 0;
+  const bool countCrossings =
+      options.crossings && options.crossingsLight >= 0 && options.crossingsLight < lightCount;
+  truth.crossingsLight = countCrossings ? options.crossingsLight : -1;
 
   auto tracePixel = [&](int x, int y, std::vector<RayHit>& hits, uint64_t& rays) {
     const size_t p = size_t(y) * size_t(width) + size_t(x);
@@ -185,11 +188,11 @@ TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::s
       const LightRay ray = centreRay(light, pWorld);
       if (!ray.valid) continue;  // the point is the light: lit
 
-      // Hard visibility and the closest occluder. For the first light the
-      // collected hits give the crossings too (and an order-independent
+      // Hard visibility and the closest occluder. For the crossings' light
+      // the collected hits give the crossings too (and an order-independent
       // closest occluder: hits are sorted by t, then ids).
       RayHit blocker;
-      if (l == 0 && countCrossings) {
+      if (l == options.crossingsLight && countCrossings) {
         embree.allHits(pWorld, ray.dir, ray.tfar, origin, hits);
         ++rays;
         // Light-facing: the CCW front is seen from the light's side, so the

@@ -6,7 +6,7 @@
 // it answers: is each light visible (hard shadows; self-intersection avoided
 // by skipping the pixel's own triangle in an intersection filter, not by an
 // epsilon); how many triangles facing and facing away from the light the
-// segment to the first light crosses (what a correct stencil holds for
+// segment to one chosen light crosses (what a correct stencil holds for
 // z-pass, z-fail and the open-mesh counting method); what fraction of an
 // area light is visible (stratified samples, fixed seed); where the mirror
 // ray first hits; how occluded the hemisphere is. It also casts the primary
@@ -55,7 +55,8 @@ struct TruthOptions {
   float lightRadius = 0.0f;
   int areaSamples = 16;       // stratified samples per pixel and area light
   uint32_t seed = 1;          // for every random choice: same seed, same bytes
-  bool crossings = true;      // count shadow-volume crossings for the first light
+  bool crossings = true;      // count shadow-volume crossings for crossingsLight
+  int crossingsLight = 0;     // the light whose crossings are counted (none if out of range)
   bool reflections = false;   // trace the mirror ray of every covered pixel
   int aoSamples = 0;          // ambient-occlusion rays per pixel, 0 = off
   float aoDistance = 1.0f;    // world units
@@ -74,10 +75,11 @@ struct TruthFrame {
   std::vector<int32_t> blockerMesh, blockerPrimitive;  // [p * lightCount + l]
   // Distance from the point to that occluder (world units), 0 when lit.
   std::vector<float> blockerDistance;                  // [p * lightCount + l]
-  // Crossings of the segment point -> first light (to infinity for a
+  // Crossings of the segment point -> crossingsLight (to infinity for a
   // directional light): triangles whose front faces the light, triangles
   // whose back faces it. The pixel's own triangle is not counted.
   std::vector<uint16_t> crossingsLightFacing, crossingsAwayFacing;
+  int crossingsLight = -1;  // the light they were counted for, -1 for none
   // 1 where Embree's primary ray through the pixel centre hits another
   // triangle than the rasterizer recorded (or hits where it drew nothing, or
   // misses where it drew), and where the frame's meshId is not in the scene.
@@ -93,8 +95,9 @@ struct TruthFrame {
   std::vector<float> ambientAccess;
   uint64_t raysCast = 0;  // every Embree query, primary rays included
 
-  // Every pixel lit, no occluder, no crossing, no mismatch: what compute()
-  // starts from (reflections and ambient access stay empty).
+  // Every pixel lit, no occluder, no crossing (counted for light 0), no
+  // mismatch: what compute() starts from (reflections and ambient access
+  // stay empty).
   static TruthFrame allLit(int width, int height, int lightCount);
 };
 

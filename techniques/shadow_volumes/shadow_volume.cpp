@@ -217,6 +217,19 @@ std::map<int, std::vector<uint32_t>> sidesByMultiplicity(const volumes::VolumeGe
   return byStep;
 }
 
+// The per-pixel fill (FrameRequest::recordStencilFill): a shader that counts
+// every covered fragment of its pixel, then runs `inner` (keep when none).
+// Its draw runs the tests late, after it, so that it sees the fragments the
+// tests reject too; a pixel's fragments are shaded by one thread at a time
+// (a tile is one thread's, stage4_bin.h), so the counts need no atomics.
+raster::FragmentShader countingFill(std::vector<uint32_t>* fill, int width, raster::FragmentShader inner) {
+  if (!fill) return inner;
+  return [fill, width, inner = std::move(inner)](const raster::FragmentIn& in, raster::FragmentOut& out) {
+    ++(*fill)[size_t(in.y) * size_t(width) + size_t(in.x)];
+    return inner ? inner(in, out) : true;
+  };
+}
+
 // Runs the draws queued by `draw` and adds the fragments they covered and
 // the stencil values they changed.
 void measured(raster::Rasterizer& rasterizer, int64_t& covered, int64_t& stencilWrites,
@@ -230,7 +243,7 @@ void measured(raster::Rasterizer& rasterizer, int64_t& covered, int64_t& stencil
 
 // Steps 2 and 3 for one light: the stencil of `gbuffer` holds its counts.
 void countVolumes(RenderContext& context, const FrameRequest& request, std::span<const volumes::WeldedMesh> meshes,
-                  const Light& light, const Settings& s, const Frame& frame, raster::Framebuffer& gbuffer,
+                  const Light& light, const Settings& s, Frame& frame, raster::Framebuffer& gbuffer,
                   ShadowVolumeFill& fill) {
   raster::ClearValues clear;
   clear.clearColor = clear.clearDepth = false;
@@ -247,11 +260,13 @@ void countVolumes(RenderContext& context, const FrameRequest& request, std::span
     body(volumes.zpass, false);
     body(volumes.zfail, true);
   };
+  std::vector<uint32_t>* pixelFill = request.recordStencilFill ? &frame.stencilFill : nullptr;
   std::vector<std::vector<uint32_t>> sidesByStep;  // add_k: alive until the draws finish
   measured(rasterizer, fill.sideFragments, fill.stencilWrites, [&] {
     each([&](const volumes::VolumeGeometry& g, bool zfail) {
       if (!s.addK) {
-        drawVolume(rasterizer, gbuffer, g, g.sides, clipFromWorld, eyePlaneW, stencilPassState(zfail));
+        drawVolume(rasterizer, gbuffer, g, g.sides, clipFromWorld, eyePlaneW, stencilPassState(zfail),
+                   countingFill(pixelFill, frame.width, {}));
         return;
       }
       // One draw per multiplicity k, each fragment stepping the stencil by k.
@@ -259,14 +274,14 @@ void countVolumes(RenderContext& context, const FrameRequest& request, std::span
         raster::RenderState state = stencilPassState(zfail);
         state.stencil.front.opValue = state.stencil.back.opValue = uint8_t(k & 0xFF);  // counts are modulo 256
         drawVolume(rasterizer, gbuffer, g, sidesByStep.emplace_back(std::move(indices)), clipFromWorld, eyePlaneW,
-                   state);
+                   state, countingFill(pixelFill, frame.width, {}));
       }
     });
   });
   measured(rasterizer, fill.capFragments, fill.stencilWrites, [&] {
     each([&](const volumes::VolumeGeometry& g, bool zfail) {
       drawVolume(rasterizer, gbuffer, g, g.caps, clipFromWorld, eyePlaneW, stencilPassState(zfail),
-                 capFragments(g, frame, false));
+                 countingFill(pixelFill, frame.width, capFragments(g, frame, false)));
     });
   });
   // The own-triangle draw repeats the caps' coverage: its fill is not the
@@ -299,6 +314,7 @@ ShadowVolumeFill renderShadowVolumes(RenderContext& context, const FrameRequest&
   const size_t lightCount = request.lights.size();
   const int width = frame.width;
 
+  if (request.recordStencilFill) frame.stencilFill.assign(size_t(width) * size_t(frame.height), 0);
   for (size_t l = 0; l < lightCount; ++l) {
     // Passes 2 and 3: clear and count.
     countVolumes(context, request, meshes, request.lights[l], s, frame, gbuffer, fill);
@@ -310,7 +326,7 @@ ShadowVolumeFill renderShadowVolumes(RenderContext& context, const FrameRequest&
         frame.visibility[p * lightCount + l] = stencil[p] == 0 ? 1.0f : 0.0f;
       }
     });
-    if (l == 0) frame.stencil = stencil;
+    if (int(l) == request.stencilLight) frame.stencil = stencil;
   }
   shadeLambert(context.rasterizer, gbuffer, request.lights, frame);
   drawBlendedSurfaces(context, items, cameraClipFromWorld(request), request.camera.eye, request.lights, gbuffer,

@@ -33,13 +33,16 @@
 // the light, volume_geometry.h) and by z-pass otherwise (bgfx's example 14
 // offers the same choice): the counts are z-fail's, without the dark caps of
 // the volumes that stay clear of the near plane, and no eye correction.
-// renderShadowVolumes returns the fill (fragments covered by sides and caps).
+// renderShadowVolumes returns the fill (fragments covered by sides and caps);
+// with FrameRequest::recordStencilFill, Frame::stencilFill holds it per pixel.
 // z-pass counts from view depth near/1000, not from the near plane: the eye
 // correction (volumes holding the eye point) is then exact unless a volume
 // face passes within near/1000 of the eye (with the near plane, a face
 // between the eye and it made 8.6 % of zdm2's inside view false).
-// Frame::stencil holds light 0's stencil: the light the Embree truth counts
-// crossings for (pipeline/truth/ground_truth.h). Expected counts per volume
+// Frame::stencil holds the stencil of the request's stencilLight: the light
+// the Embree truth counts crossings for (TruthOptions::crossingsLight in
+// pipeline/truth/ground_truth.h; `shadowlab diff` sets both to the judged
+// light). Expected counts per volume
 // mode for `shadowlab diff --stencil-count`: triangles and silhouette
 // "closed" (light-facing crossings), general "triangles" (every crossing).
 //

@@ -79,19 +79,56 @@ TEST(DefaultScene, OpenMeshHasBoundaryEdges) {
   EXPECT_FALSE(edges.closed());
 }
 
+TEST(BuiltinScenes, ByName) {
+  for (const std::string& name : builtinSceneNames()) {
+    const std::optional<Scene> scene = makeBuiltinScene(name);
+    ASSERT_TRUE(scene) << name;
+    EXPECT_FALSE(scene->meshes.empty()) << name;
+    EXPECT_EQ(scene->cameras.size(), 1u) << name;
+    EXPECT_FALSE(scene->lights.empty()) << name;
+  }
+  EXPECT_FALSE(makeBuiltinScene("nope"));
+  EXPECT_FALSE(makeBuiltinScene(""));
+}
+
+// What the open-meshes scene is for: an open quad, an edge of three
+// triangles, an open box.
+TEST(BuiltinScenes, OpenMeshesAreOpenAndNonManifold) {
+  const Scene scene = makeOpenMeshScene();
+  const test::EdgeReport quad = test::weldedEdges(*scene.findMesh("unlit_quad"), kWeldQuantum);
+  EXPECT_EQ(quad.boundary, 4u);
+  const test::EdgeReport fan = test::weldedEdges(*scene.findMesh("fan"), kWeldQuantum);
+  EXPECT_EQ(fan.nonManifold, 1u);  // the shared edge
+  EXPECT_EQ(fan.boundary, 6u);
+  const test::EdgeReport box = test::weldedEdges(*scene.findMesh("open_box"), kWeldQuantum);
+  EXPECT_EQ(box.boundary, 4u);
+  EXPECT_FALSE(box.closed());
+}
+
+TEST(BuiltinScenes, NestedVolumesAreClosedBoxes) {
+  const Scene scene = makeNestedVolumesScene();
+  for (const MeshInstance& mesh : scene.meshes) {
+    if (mesh.name == "ground") continue;
+    EXPECT_TRUE(test::weldedEdges(mesh, kWeldQuantum).closed()) << mesh.name;
+    EXPECT_GT(test::signedVolume(mesh), 0.0) << mesh.name;
+  }
+}
+
 // Normals are unit length and point to the side from which the triangle is
 // counter-clockwise (for flat faces the geometric normal equals the given one).
 TEST(DefaultScene, NormalsAreUnitAndAgreeWithWinding) {
-  const Scene scene = makeDefaultScene();
-  for (const MeshInstance& mesh : scene.meshes) {
-    for (const glm::vec3& n : mesh.normals) EXPECT_NEAR(glm::length(n), 1.0f, kUnitTolerance) << mesh.name;
-    for (size_t t = 0; t < mesh.indices.size(); t += 3) {
-      const glm::vec3 p0 = mesh.positions[mesh.indices[t]], p1 = mesh.positions[mesh.indices[t + 1]],
-                      p2 = mesh.positions[mesh.indices[t + 2]];
-      const glm::vec3 geometric = glm::cross(p1 - p0, p2 - p0);
-      const glm::vec3 shading =
-          mesh.normals[mesh.indices[t]] + mesh.normals[mesh.indices[t + 1]] + mesh.normals[mesh.indices[t + 2]];
-      EXPECT_GT(glm::dot(geometric, shading), 0.0f) << mesh.name << " triangle " << t / 3;
+  for (const std::string& name : builtinSceneNames()) {
+    const Scene scene = *makeBuiltinScene(name);
+    for (const MeshInstance& mesh : scene.meshes) {
+      for (const glm::vec3& n : mesh.normals) EXPECT_NEAR(glm::length(n), 1.0f, kUnitTolerance) << mesh.name;
+      for (size_t t = 0; t < mesh.indices.size(); t += 3) {
+        const glm::vec3 p0 = mesh.positions[mesh.indices[t]], p1 = mesh.positions[mesh.indices[t + 1]],
+                        p2 = mesh.positions[mesh.indices[t + 2]];
+        const glm::vec3 geometric = glm::cross(p1 - p0, p2 - p0);
+        const glm::vec3 shading =
+            mesh.normals[mesh.indices[t]] + mesh.normals[mesh.indices[t + 1]] + mesh.normals[mesh.indices[t + 2]];
+        EXPECT_GT(glm::dot(geometric, shading), 0.0f) << name << " " << mesh.name << " triangle " << t / 3;
+      }
     }
   }
 }

@@ -77,6 +77,21 @@ TEST_F(HtmlReport, DiffPageIsSelfContainedAndHoldsTheMetrics) {
   EXPECT_EQ(files, 1u);
 }
 
+// A technique with stencil passes gets the fill heat map and its figures;
+// one without gets neither.
+TEST_F(HtmlReport, DiffPageShowsTheStencilFill) {
+  DiffView view = sampleView();
+  EXPECT_EQ(diffPage(view).find("Stencil fill"), std::string::npos);
+  view.stencilFill.assign(32 * 16, 2);
+  view.stencilFill[5] = 9;
+  view.metrics.stencilFill = stencilFillOf(view.stencilFill);
+  const std::string html = diffPage(view);
+  EXPECT_NE(html.find("<h2>Stencil fill</h2>"), std::string::npos);
+  EXPECT_NE(html.find("1031 in all, 2.014 per pixel on average, 9 at most"), std::string::npos);
+  EXPECT_NE(html.find("8 to 15 fragments"), std::string::npos);
+  EXPECT_NE(html.find("<td>2.014 / 9</td>"), std::string::npos);
+}
+
 TEST_F(HtmlReport, SweepPageInlinesChartJs) {
   Sweep sweep;
   sweep.ranges = {parseParameterRange("offset_units=-4:0:2")};

@@ -1,6 +1,7 @@
 // metrics.json round trip, the sweep's grid and files, base64 and in-memory PNG.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 
@@ -41,6 +42,7 @@ DiffMetrics sampleMetrics() {
   m.stencilChecked = true;
   m.stencilErrorHistogram = {{-2, 5}, {0, 990}, {1, 5}};
   m.stencilCountErrors = 10;
+  m.stencilFill = StencilFill{64000, 1.0, 17};
   m.truthRays = 123456;
   m.failPercent = 5.0;
   m.failCountErrors = 20;
@@ -58,11 +60,50 @@ TEST(Metrics, JsonRoundTrip) {
   EXPECT_EQ(back.stencilErrorHistogram, m.stencilErrorHistogram);
   EXPECT_TRUE(std::isinf(back.camera.farPlane));
   EXPECT_EQ(back.failCountErrors, m.failCountErrors);
+  EXPECT_EQ(back.stencilFill, m.stencilFill);
   // Member order is the documented one.
   EXPECT_EQ(json.begin().key(), "scene");
   EXPECT_EQ(json["camera"]["far"], "inf");
   EXPECT_EQ(json["counts"]["false_total"], 100);
   EXPECT_DOUBLE_EQ(json["counts"]["false_percent"].get<double>(), 10.0);
+}
+
+TEST(Metrics, NoStencilFillRoundTripsAsNull) {
+  DiffMetrics m = sampleMetrics();
+  m.stencilFill.reset();
+  const nlohmann::ordered_json json = toJson(m);
+  EXPECT_TRUE(json["stencil"]["fill"].is_null());
+  EXPECT_FALSE(metricsFromJson(json).stencilFill);
+}
+
+TEST(Metrics, StencilFillFigures) {
+  EXPECT_FALSE(stencilFillOf({}));
+  const std::optional<StencilFill> fill = stencilFillOf({0, 3, 1, 0, 12, 0, 0, 0});
+  ASSERT_TRUE(fill);
+  EXPECT_EQ(fill->fragments, 16);
+  EXPECT_DOUBLE_EQ(fill->perPixel, 2.0);  // 16 fragments over 8 pixels
+  EXPECT_EQ(fill->maxPerPixel, 12u);
+}
+
+// Bands of powers of two: 1 | 2-3 | 4-7 | ... | 128 and more; 0 shows the image.
+TEST(ReportImages, FillHeatMapBands) {
+  const ImageRgba8 image{6, 1, std::vector<uint8_t>(6 * 4, 200)};
+  const ImageRgba8 map = fillHeatMap({0, 1, 2, 3, 128, 100000}, image);
+  auto rgb = [&](int x) {
+    return std::array<uint8_t, 3>{map.rgba[size_t(4 * x)], map.rgba[size_t(4 * x + 1)], map.rgba[size_t(4 * x + 2)]};
+  };
+  const std::vector<LegendEntry> legend = fillLegend();
+  ASSERT_EQ(legend.size(), 9u);
+  auto bandColor = [&](size_t band) { return std::array<uint8_t, 3>{legend[band].r, legend[band].g, legend[band].b}; };
+  EXPECT_EQ(rgb(0)[0], rgb(0)[1]) << "no fragment: grey";
+  EXPECT_EQ(rgb(1), bandColor(0));
+  EXPECT_EQ(rgb(2), bandColor(1));
+  EXPECT_EQ(rgb(3), bandColor(1));
+  EXPECT_EQ(rgb(4), bandColor(7));
+  EXPECT_EQ(rgb(5), bandColor(7));
+  EXPECT_EQ(legend[1].label, "2 to 3 fragments");
+  EXPECT_EQ(legend[7].label, "128 or more fragments");
+  EXPECT_NE(bandColor(0), bandColor(1));
 }
 
 TEST(Metrics, Verdict) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "pipeline/errors.h"
 #include "pipeline/report/classify.h"
@@ -230,21 +231,25 @@ TEST(ShadowVolumeGeometry, RefusesAnUnknownMode) {
 struct Judged {
   report::ClassCounts counts;
   int64_t stencilErrors = 0;
+  std::map<int, int64_t> histogram;  // stencil - expected -> pixels
   Frame frame;
 };
 
-// Renders shadow-volume at 160 x 100 and judges light `light`, with the
-// stencil (light 0's) checked against `expected`.
+// Renders shadow-volume at 160 x 100 and judges light `light`, with its
+// stencil checked against `expected` (the truth counts its crossings).
 Judged judge(const Scene& scene, const std::vector<std::string>& sets, int light, report::ExpectedStencil expected,
              const Camera* camera = nullptr) {
   const Technique* technique = findTechnique("shadow-volume");
   FrameRequest request = test::smallRequest(scene, 160, 100);
   if (camera) request.camera = *camera;
+  request.stencilLight = light;
   RenderContext context({2, 32});
   Judged judged;
   judged.frame = technique->render(context, request, technique->parse(sets));
   const truth::GroundTruth groundTruth(scene);
-  const truth::TruthFrame truth = groundTruth.compute(judged.frame, request.camera, request.lights, {});
+  truth::TruthOptions truthOptions;
+  truthOptions.crossingsLight = light;
+  const truth::TruthFrame truth = groundTruth.compute(judged.frame, request.camera, request.lights, truthOptions);
   report::ClassifyOptions options;
   options.light = light;
   options.contactDistance = report::contactDistanceFor(scene);
@@ -252,6 +257,7 @@ Judged judge(const Scene& scene, const std::vector<std::string>& sets, int light
   const report::Classification c = report::classify(judged.frame, truth, request.lights, options);
   judged.counts = c.counts;
   judged.stencilErrors = c.stencilCountErrors;
+  judged.histogram = c.stencilErrorHistogram;
   return judged;
 }
 
@@ -302,9 +308,8 @@ TEST(ShadowVolume, SquareOccluderMatchesTheTruthCountForCount) {
 }
 
 // The default scene: its open box casts through its unlit walls, which only
-// the general method turns into volumes. The stencil is light 0's (the
-// lamp, whose crossings the truth counts) whichever light is judged: judging
-// the sun checks it also where the surface faces away from the lamp.
+// the general method turns into volumes. Each light's stencil is checked
+// against that light's crossings, the lamp's and the sun's.
 TEST(ShadowVolume, DefaultSceneGeneralMethodMatchesTheTruth) {
   Scene scene = makeDefaultScene();
   addDefaultViewAndLights(scene);
@@ -374,45 +379,11 @@ TEST(ShadowVolume, NearPlaneInAVolumeThatTheEyeIsNotIn) {
 
 // ---- Open and non-manifold meshes ------------------------------------------------
 
-// A ground, a single-sided quad facing away from the light (it casts, but
-// makes no volume unless unlit triangles do), and a fan of three lit fins
-// sharing one edge (non-manifold), under a sun from above.
-Scene openAndNonManifoldScene() {
-  Scene scene;
-  for (const glm::vec3 colour : {glm::vec3(0.7f), glm::vec3(0.8f, 0.2f, 0.1f), glm::vec3(0.2f, 0.4f, 0.9f)}) {
-    Material material;
-    material.baseColorFactor = glm::vec4(colour, 1.0f);
-    scene.materials.push_back(material);
-  }
-  MeshInstance ground;
-  ground.name = "ground";
-  ground.materialIndex = 0;
-  test::square_occluder_detail::addQuad(ground, {{{-40, 0, -40}, {40, 0, -40}, {40, 0, 40}, {-40, 0, 40}}}, {0, 1, 0});
-  MeshInstance unlit;
-  unlit.name = "unlit_quad";
-  unlit.materialIndex = 1;
-  test::square_occluder_detail::addQuad(unlit, {{{-3, 1.5f, -1}, {-1, 1.5f, -1}, {-1, 1.5f, 1}, {-3, 1.5f, 1}}},
-                                        {0, -1, 0});
-  MeshInstance fins = fan({-50, 0, 50});
-  fins.name = "fan";
-  fins.materialIndex = 2;
-  // Turned a quarter about +y (z -> x, x -> -z): the shared edge runs from
-  // (1, 1.5, 0) to (4, 1.5, 0), the fins reach towards -z, all lit.
-  for (glm::vec3& p : fins.positions) p = glm::vec3(1.0f, 1.5f, 0.0f) + glm::vec3(3.0f * p.z, p.y, -p.x);
-  scene.meshes = {ground, unlit, fins};
-
-  Camera camera;
-  camera.eye = {0.0f, 9.0f, 7.0f};
-  camera.target = {0.0f, 0.0f, -0.5f};
-  camera.farPlane = 100.0f;
-  scene.cameras = {camera};
-  Light sun;
-  sun.type = Light::Type::Directional;
-  sun.direction = glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f));
-  scene.lights = {sun};
-  scene.updateBounds();
-  return scene;
-}
+// The built-in open-meshes scene (pipeline/default_scene.h): a single-sided
+// quad facing away from the sun (it casts, but makes no volume unless unlit
+// triangles do), a fan of three lit fins sharing one edge (non-manifold)
+// and an open box.
+Scene openAndNonManifoldScene() { return makeOpenMeshScene(); }
 
 TEST(ShadowVolume, GeneralMethodIsRightOnOpenAndNonManifoldMeshes) {
   const Scene scene = openAndNonManifoldScene();
@@ -512,6 +483,68 @@ TEST(ShadowVolume, AddKGivesTheCountsOfRepeatedQuads) {
       EXPECT_EQ(repeated.sideQuads, added.sideQuads);
       EXPECT_LT(added.sideFragments, repeated.sideFragments) << counting;
     }
+  }
+}
+
+// ---- Fill per pixel ----------------------------------------------------------------
+
+// Frame::stencilFill counts every fragment the side and cap draws cover:
+// its sum is the fill totals, and recording it changes no stencil value.
+TEST(ShadowVolume, FillPerPixelSumsToTheFillTotals) {
+  Scene scene = makeDefaultScene();
+  addDefaultViewAndLights(scene);
+  const Technique* technique = findTechnique("shadow-volume");
+  for (const char* counting : {"zpass", "zfail", "mixed"}) {
+    FrameRequest request = test::smallRequest(scene, 160, 100);
+    RenderContext context({2, 32});
+    Frame plain, recorded;
+    const ShadowVolumeFill plainFill = renderShadowVolumes(context, request, technique->parse(settings(counting, "general")), plain);
+    EXPECT_TRUE(plain.stencilFill.empty()) << counting;
+    request.recordStencilFill = true;
+    const ShadowVolumeFill fill = renderShadowVolumes(context, request, technique->parse(settings(counting, "general")), recorded);
+    ASSERT_EQ(recorded.stencilFill.size(), size_t(160 * 100)) << counting;
+    int64_t sum = 0;
+    for (const uint32_t n : recorded.stencilFill) sum += int64_t(n);
+    EXPECT_EQ(sum, fill.sideFragments + fill.capFragments) << counting;
+    EXPECT_EQ(fill.sideFragments, plainFill.sideFragments) << counting;
+    EXPECT_EQ(fill.capFragments, plainFill.capFragments) << counting;
+    EXPECT_EQ(recorded.stencil, plain.stencil) << counting;
+    EXPECT_EQ(recorded.visibility, plain.visibility) << counting;
+    // Some pixel is covered by several faces of both lights' volumes.
+    EXPECT_GE(*std::max_element(recorded.stencilFill.begin(), recorded.stencilFill.end()), 4u) << counting;
+    RenderContext one({1, 64});
+    Frame single;
+    renderShadowVolumes(one, request, technique->parse(settings(counting, "general")), single);
+    EXPECT_EQ(single.stencilFill, recorded.stencilFill) << counting << ": the same for every thread count";
+  }
+}
+
+// ---- The camera inside two volumes ---------------------------------------------------
+
+// The built-in nested-volumes scene stands the eye under two canopies:
+// z-pass without the correction starts two short (the general method's
+// count: two triangles, the canopy's top and bottom, per volume), z-fail and
+// corrected z-pass are right; the pillar's volume nests in the slab's.
+TEST(ShadowVolume, NestedVolumesSceneHoldsTheEyeInTwoVolumes) {
+  Scene scene = makeNestedVolumesScene();
+  addDefaultViewAndLights(scene);
+  const volumes::ExtrusionLight sun = volumes::extrusionLightOf(scene.lights[0]);
+  const glm::dvec3 eye(scene.cameras[0].eye);
+  int containing = 0;
+  for (const MeshInstance& mesh : scene.meshes)
+    containing += volumes::volumesContaining(welded(mesh), sun, VolumeMode::Silhouette, eye);
+  EXPECT_EQ(containing, 2);
+  for (const char* volume : {"silhouette", "general"}) {
+    expectMatchesTheTruth(judge(scene, settings("zfail", volume), 0, expectedFor(volume)),
+                          std::string("zfail ") + volume);
+    expectMatchesTheTruth(judge(scene, settings("zpass", volume, "1"), 0, expectedFor(volume)),
+                          std::string("zpass corrected ") + volume);
+    // Uncorrected, every count is short by the eye's: two volumes, or four
+    // triangles for the general method.
+    const Judged wrong = judge(scene, settings("zpass", volume, "0"), 0, expectedFor(volume));
+    const int eyeCount = std::string(volume) == "general" ? 4 : 2;
+    EXPECT_EQ(wrong.stencilErrors, wrong.counts.counted) << volume;
+    EXPECT_GE(double(wrong.histogram.at(-eyeCount)), (1.0 - kEdgePixelShare) * double(wrong.counts.counted)) << volume;
   }
 }
 

@@ -144,13 +144,34 @@ expect_error "truth negative radius" "$work/truth-bad" truth --light-radius -1 -
 expect_error "truth zero samples" "$work/truth-bad" truth --area-samples 0 --out "$work/truth-bad"
 expect_error "truth bad light" "$work/truth-bad" truth --light spot:1,2,3 --out "$work/truth-bad"
 expect_error "truth missing scene" "$work/truth-bad" truth "$work/missing.glb" --out "$work/truth-bad"
+expect_error "truth crossings of a light the scene lacks" "$work/truth-bad" truth --crossings-light 2 --out "$work/truth-bad"
+expect_ok "truth crossings of light 1" truth --width 64 --height 48 --crossings-light 1 --out "$work/truth-l1"
+grep -q '"crossings_light": 1' "$work/truth-l1/summary.json" && ! cmp -s "$work/truth-l1/crossings.exr" \
+  "$work/truth-t1/crossings.exr" && pass || fail "truth --crossings-light 1 counts the sun's crossings"
+
+# --- built-in scenes ---------------------------------------------------------------
+for scene in default open-meshes nested-volumes; do
+  expect_ok "render builtin:$scene" render "builtin:$scene" --width 48 --height 32 --out "$work/builtin-$scene.png"
+done
+cmp -s "$work/builtin-default.png" "$work/builtin-open-meshes.png" && fail "built-in scenes differ" || pass
+expect_error "unknown built-in scene" "$work/builtin-bad.png" render builtin:nope --out "$work/builtin-bad.png"
+grep -q "unknown built-in scene 'nope' (default, open-meshes, nested-volumes)" "$work/stderr" && pass \
+  || fail "the unknown built-in scene's error lists the names: $(cat "$work/stderr")"
 
 # --- shadowlab diff and sweep ------------------------------------------------------
+# A stencil technique's report adds the fill heat map; the judged light's stencil is counted.
+expect_ok "diff shadow-volume, nested volumes" diff builtin:nested-volumes --technique shadow-volume --stencil-count triangles \
+  --judge-light 0 --width 96 --height 54 --report "$work/diff-volumes"
+[[ -s $work/diff-volumes/fill.png ]] && grep -q '<h2>Stencil fill</h2>' "$work/diff-volumes/index.html" \
+  && grep -q '"max_per_pixel"' "$work/diff-volumes/metrics.json" && pass || fail "diff shadow-volume shows its fill"
+expect_ok "diff shadow-volume judged for the sun" diff --technique shadow-volume --stencil-count triangles \
+  --judge-light 1 --fail-count-errors 10 --width 96 --height 54 --report "$work/diff-volumes-sun"
 for technique in unshadowed planar-shadow; do
   expect_ok "diff $technique" diff --technique "$technique" --width 96 --height 54 --report "$work/diff-$technique"
   for f in index.html metrics.json technique.png truth.png errors.png; do
     [[ -s $work/diff-$technique/$f ]] && pass || fail "diff $technique wrote $f"
   done
+  [[ ! -e $work/diff-$technique/fill.png ]] && pass || fail "diff $technique has no stencil fill"
   grep -q "diff-$technique/index.html" "$work/stdout" && [[ $(wc -l <"$work/stdout") -eq 1 ]] \
     && pass || fail "diff prints one line naming the page: $(cat "$work/stdout")"
   grep -q '"false_total"' "$work/diff-$technique/metrics.json" && grep -q "\"technique\": \"$technique\"" \

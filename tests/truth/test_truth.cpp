@@ -311,6 +311,29 @@ TEST(TruthCrossings, FirstLightVisibilityMatchesItsCrossings) {
   EXPECT_GT(shadowed, 100u);
 }
 
+// crossingsLight chooses the light: the sun's crossings agree with the
+// sun's visibility, and differ from the lamp's somewhere.
+TEST(TruthCrossings, CountedForTheChosenLight) {
+  const DefaultView& view = defaultView();
+  ASSERT_EQ(view.scene.lights.size(), 2u);
+  const truth::GroundTruth groundTruth(view.scene);
+  truth::TruthOptions options;
+  options.crossingsLight = 1;
+  const truth::TruthFrame sun = groundTruth.compute(view.frame, view.camera, view.scene.lights, options);
+  const truth::TruthFrame lamp = groundTruth.compute(view.frame, view.camera, view.scene.lights, {});
+  EXPECT_EQ(sun.crossingsLight, 1);
+  EXPECT_EQ(lamp.crossingsLight, 0);
+  size_t differ = 0;
+  for (size_t p = 0; p < sun.primaryMismatch.size(); ++p) {
+    const int total = sun.crossingsLightFacing[p] + sun.crossingsAwayFacing[p];
+    ASSERT_EQ(sun.visibility[p * 2 + 1], total == 0 ? 1.0f : 0.0f) << "pixel " << p;
+    differ += sun.crossingsLightFacing[p] != lamp.crossingsLightFacing[p];
+  }
+  EXPECT_GT(differ, 100u);
+  options.crossingsLight = 2;  // no such light: no crossings
+  EXPECT_EQ(groundTruth.compute(view.frame, view.camera, view.scene.lights, options).crossingsLight, -1);
+}
+
 TEST(TruthInput, RejectsFramesWithoutPlanesAndBadOptions) {
   const DefaultView& view = defaultView();
   const truth::GroundTruth groundTruth(view.scene);
