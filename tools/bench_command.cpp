@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "pipeline/passes.h"
+#include "pipeline/report/metrics.h"
 #include "raster/worker_pool.h"
 #include "tools/cli_common.h"
 #include "tools/commands.h"
@@ -74,7 +76,7 @@ int runBench(const BenchFlags& flags) {
   std::sort(sorted.begin(), sorted.end());
   const size_t n = sorted.size();
   const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
-  const nlohmann::ordered_json line = {
+  nlohmann::ordered_json line = {
       {"pass", technique ? "frame" : flags.pass},
       {"technique", technique ? technique->name() : ""},
       {"scene", flags.view.scenePath.empty() ? "default" : flags.view.scenePath},
@@ -87,6 +89,15 @@ int runBench(const BenchFlags& flags) {
       {"min_ms", sorted.front()},
       {"max_ms", sorted.back()},
   };
+  // A technique with stencil passes: its fill, from one more frame, untimed
+  // (counting every fragment costs a shader per fragment).
+  if (technique) {
+    FrameRequest recording = request;
+    recording.recordStencilFill = true;
+    technique->render(context, recording, parameters, frame);
+    if (const std::optional<report::StencilFill> fill = report::stencilFillOf(frame.stencilFill))
+      line["stencil_fill_per_pixel"] = fill->perPixel;
+  }
   std::cout << line.dump() << "\n";
   printSceneNotes(scene);
   return 0;

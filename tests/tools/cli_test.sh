@@ -64,6 +64,9 @@ grep -q '"median_ms"' "$work/stdout" && grep -q '"pass":"depth"' "$work/stdout" 
 expect_ok "bench lambert" bench --pass lambert --width 64 --height 64 --frames 1
 expect_ok "bench technique" bench --technique pcf --set kernel=3 --width 64 --height 64 --frames 1
 grep -q '"pass":"frame","technique":"pcf"' "$work/stdout" && pass || fail "bench --technique names the technique"
+! grep -q stencil_fill "$work/stdout" && pass || fail "bench pcf has no stencil fill"
+expect_ok "bench shadow-volume" bench --technique shadow-volume --width 64 --height 64 --frames 1
+grep -q '"stencil_fill_per_pixel":[1-9]' "$work/stdout" && pass || fail "bench shadow-volume prints its fill"
 
 # --- Bad input ----------------------------------------------------------------
 out=$work/bad.png
