@@ -205,54 +205,75 @@ std::vector<SideQuad> sideQuads(const WeldedMesh& mesh, std::span<const Facing> 
 namespace {
 
 // Appends the mesh's vertices and their extrusions; returns the index of
-// the first finite vertex and of the first extruded one.
+// the first finite vertex and of the first extruded one. With `reach`, a
+// directional light's vertex at infinity is followed by every vertex's
+// finite extrusion (used where its reach is finite).
 std::pair<uint32_t, uint32_t> appendVertices(const WeldedMesh& mesh, const ExtrusionLight& light,
-                                             std::vector<glm::vec4>& vertices) {
+                                             std::span<const double> reach, std::vector<glm::vec4>& vertices) {
   const uint32_t first = uint32_t(vertices.size());
   for (const glm::vec3& p : mesh.positions) vertices.emplace_back(p, 1.0f);
   const uint32_t extruded = uint32_t(vertices.size());
-  if (light.directional) {
-    vertices.emplace_back(glm::vec3(light.direction), 0.0f);
-    return {first, extruded};
+  if (light.directional) vertices.emplace_back(glm::vec3(light.direction), 0.0f);
+  if (light.directional && reach.empty()) return {first, extruded};
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::dvec3 p(mesh.positions[v]);
+    const bool finite = !reach.empty() && std::isfinite(reach[v]);
+    if (light.directional) {
+      vertices.emplace_back(glm::vec3(p + (finite ? reach[v] : 0.0) * light.direction), 1.0f);
+    } else if (finite) {
+      vertices.emplace_back(glm::vec3(light.position + reach[v] * (p - light.position)), 1.0f);
+    } else {
+      vertices.emplace_back(glm::vec3(p - light.position), 0.0f);
+    }
   }
-  for (const glm::vec3& p : mesh.positions) vertices.emplace_back(glm::vec3(glm::dvec3(p) - light.position), 0.0f);
   return {first, extruded};
+}
+
+// Appends triangle (a, b, c) unless two of its indices are equal (a
+// directional light's quad or cap at infinity degenerates so).
+bool appendTriangle(std::vector<uint32_t>& indices, uint32_t a, uint32_t b, uint32_t c) {
+  if (a == b || b == c || c == a) return false;
+  indices.insert(indices.end(), {a, b, c});
+  return true;
 }
 
 }  // namespace
 
 void appendVolume(const WeldedMesh& mesh, int32_t meshId, const ExtrusionLight& light, VolumeMode mode, Caps caps,
-                  VolumeGeometry& geometry) {
+                  VolumeGeometry& geometry, std::span<const double> reach) {
   const std::vector<Facing> facings = triangleFacings(mesh, light);
-  const auto [first, extruded] = appendVertices(mesh, light, geometry.vertices);
-  // A directional light's extrusions are all one vertex.
-  auto far = [&, extruded = extruded](uint32_t v) { return light.directional ? extruded : extruded + v; };
+  const auto [first, extruded] = appendVertices(mesh, light, reach, geometry.vertices);
+  auto finite = [&reach](uint32_t v) { return !reach.empty() && std::isfinite(reach[v]); };
+  // A directional light's extrusions to infinity are all one vertex.
+  auto far = [&, extruded = extruded](uint32_t v) {
+    if (!light.directional) return extruded + v;
+    return finite(v) ? extruded + 1 + v : extruded;
+  };
 
   // Side quads (a, a', b', b): outward seen from outside; a directional
-  // light's quad is the one triangle (a, a', b).
+  // light's quad at infinity is the one triangle (a, a', b).
   for (const SideQuad& quad : sideQuads(mesh, facings, mode)) {
     const uint32_t a = first + quad.from, b = first + quad.to;
     const int copies = geometry.repeatMultiples ? quad.multiplicity : 1;
     for (int k = 0; k < copies; ++k) {
-      if (light.directional) {
-        geometry.sides.insert(geometry.sides.end(), {a, far(quad.from), b});
-      } else {
-        geometry.sides.insert(geometry.sides.end(), {a, far(quad.from), far(quad.to), a, far(quad.to), b});
-      }
+      appendTriangle(geometry.sides, a, far(quad.from), far(quad.to));
+      appendTriangle(geometry.sides, a, far(quad.to), b);
     }
     if (!geometry.repeatMultiples) geometry.sideSteps.resize(geometry.sides.size() / 3, quad.multiplicity);
     geometry.sideQuadCount += quad.multiplicity;
   }
   if (caps == Caps::None) return;
 
-  // Light caps: the triangles facing the light; dark caps: them at infinity,
-  // reversed (a directional light's dark cap is a point: left out).
+  // Light caps: the triangles facing the light; dark caps: their
+  // extrusions, reversed (a directional light's dark cap at infinity is a
+  // point: left out).
   for (const uint32_t t : volumeTriangles(mesh, facings, mode)) {
     const auto tri = facingLight(mesh.triangles[t], facings[t]);
     geometry.caps.insert(geometry.caps.end(), {first + tri[0], first + tri[1], first + tri[2]});
     geometry.capSource.push_back({meshId, int32_t(mesh.sourceTriangle[t])});
-    if (caps == Caps::LightAndDark && !light.directional) {
-      geometry.caps.insert(geometry.caps.end(), {far(tri[0]), far(tri[2]), far(tri[1])});
+    const bool dark = caps == Caps::LightAndDark ||
+                      (caps == Caps::LightAndFiniteDark && (finite(tri[0]) || finite(tri[1]) || finite(tri[2])));
+    if (dark && appendTriangle(geometry.caps, far(tri[0]), far(tri[2]), far(tri[1]))) {
       geometry.capSource.push_back({-2, -2});
     }
   }

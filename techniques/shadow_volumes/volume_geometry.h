@@ -116,13 +116,22 @@ struct VolumeGeometry {
 };
 
 // Which caps to emit: the light caps (the volume triangles themselves) and
-// the dark caps (them at infinity, reversed).
-enum class Caps { None, Light, LightAndDark };
+// the dark caps (them at infinity, reversed). LightAndFiniteDark: the dark
+// caps with a vertex of finite reach only (z-pass of clamped volumes: an
+// eye ray can leave a volume through a finite dark cap).
+enum class Caps { None, Light, LightAndDark, LightAndFiniteDark };
 
 // Appends one mesh's volume for `light` to `geometry`; meshId names the
-// mesh in capSource.
+// mesh in capSource. `reach` (empty: every vertex at infinity) gives per
+// welded vertex how far its extrusion goes (volume_culling.h computes it):
+// infinity is the w = 0 vertex; a finite reach r puts it at p + r d
+// (directional: world units along the light's direction d) or at
+// L + r (p - L) (point and spot lights: r > 1, a scale from the light).
+// Triangles with a repeated vertex index (a directional light's quads and
+// dark caps at infinity) are left out; a quad whose ends reach differently
+// stays in the plane of the light and its edge, so volumes stay closed.
 void appendVolume(const WeldedMesh& mesh, int32_t meshId, const ExtrusionLight& light, VolumeMode mode, Caps caps,
-                  VolumeGeometry& geometry);
+                  VolumeGeometry& geometry, std::span<const double> reach = {});
 
 // How many volumes of this mode contain world point p: the triangles of
 // volumeTriangles crossed by the segment p -> light (the ray to infinity
