@@ -11,6 +11,7 @@
 #include "pipeline/errors.h"
 #include "pipeline/report/classify.h"
 #include "pipeline/truth/ground_truth.h"
+#include "open_meshes_scene.h"
 #include "square_occluder_scene.h"
 #include "technique_test_util.h"
 #include "techniques/shadow_volumes/shadow_volume.h"
@@ -21,6 +22,8 @@ namespace {
 
 using volumes::Facing;
 using volumes::VolumeMode;
+using test::fan;
+using test::openAndNonManifoldScene;
 
 // ---- Tiny meshes ------------------------------------------------------------------
 
@@ -37,20 +40,6 @@ MeshInstance openQuad(float y) {
   MeshInstance quad;
   test::square_occluder_detail::addQuad(quad, {{{0, y, 0}, {1, y, 0}, {1, y, 1}, {0, y, 1}}}, {0, 1, 0});
   return quad;
-}
-
-// Three triangles sharing the edge (0,0,0)-(0,0,1), each running it from
-// (0,0,0) to (0,0,1), their third vertices at these angles about the z axis.
-MeshInstance fan(std::initializer_list<float> anglesDegrees) {
-  MeshInstance mesh;
-  mesh.positions = {{0, 0, 0}, {0, 0, 1}};
-  for (float angle : anglesDegrees) {
-    const float radians = glm::radians(angle);
-    mesh.indices.insert(mesh.indices.end(), {0, 1, uint32_t(mesh.positions.size())});
-    mesh.positions.emplace_back(std::cos(radians), std::sin(radians), 0.0f);
-  }
-  mesh.normals.assign(mesh.positions.size(), glm::vec3(0, 0, 1));
-  return mesh;
 }
 
 volumes::WeldedMesh welded(const MeshInstance& mesh) { return volumes::weldMesh(mesh.positions, mesh.indices); }
@@ -373,46 +362,6 @@ TEST(ShadowVolume, NearPlaneInAVolumeThatTheEyeIsNotIn) {
 }
 
 // ---- Open and non-manifold meshes ------------------------------------------------
-
-// A ground, a single-sided quad facing away from the light (it casts, but
-// makes no volume unless unlit triangles do), and a fan of three lit fins
-// sharing one edge (non-manifold), under a sun from above.
-Scene openAndNonManifoldScene() {
-  Scene scene;
-  for (const glm::vec3 colour : {glm::vec3(0.7f), glm::vec3(0.8f, 0.2f, 0.1f), glm::vec3(0.2f, 0.4f, 0.9f)}) {
-    Material material;
-    material.baseColorFactor = glm::vec4(colour, 1.0f);
-    scene.materials.push_back(material);
-  }
-  MeshInstance ground;
-  ground.name = "ground";
-  ground.materialIndex = 0;
-  test::square_occluder_detail::addQuad(ground, {{{-40, 0, -40}, {40, 0, -40}, {40, 0, 40}, {-40, 0, 40}}}, {0, 1, 0});
-  MeshInstance unlit;
-  unlit.name = "unlit_quad";
-  unlit.materialIndex = 1;
-  test::square_occluder_detail::addQuad(unlit, {{{-3, 1.5f, -1}, {-1, 1.5f, -1}, {-1, 1.5f, 1}, {-3, 1.5f, 1}}},
-                                        {0, -1, 0});
-  MeshInstance fins = fan({-50, 0, 50});
-  fins.name = "fan";
-  fins.materialIndex = 2;
-  // Turned a quarter about +y (z -> x, x -> -z): the shared edge runs from
-  // (1, 1.5, 0) to (4, 1.5, 0), the fins reach towards -z, all lit.
-  for (glm::vec3& p : fins.positions) p = glm::vec3(1.0f, 1.5f, 0.0f) + glm::vec3(3.0f * p.z, p.y, -p.x);
-  scene.meshes = {ground, unlit, fins};
-
-  Camera camera;
-  camera.eye = {0.0f, 9.0f, 7.0f};
-  camera.target = {0.0f, 0.0f, -0.5f};
-  camera.farPlane = 100.0f;
-  scene.cameras = {camera};
-  Light sun;
-  sun.type = Light::Type::Directional;
-  sun.direction = glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f));
-  scene.lights = {sun};
-  scene.updateBounds();
-  return scene;
-}
 
 TEST(ShadowVolume, GeneralMethodIsRightOnOpenAndNonManifoldMeshes) {
   const Scene scene = openAndNonManifoldScene();
