@@ -16,6 +16,7 @@ add_library(shadowlab_techniques STATIC
   cascade_measure.cpp
   raytraced_shadow.cpp
   shadow_volumes/volume_geometry.cpp
+  shadow_volumes/volume_culling.cpp
   shadow_volumes/shadow_volume.cpp
 )
 target_include_directories(shadowlab_techniques PUBLIC ${PROJECT_SOURCE_DIR})

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "pipeline/blended_pass.h"
 #include "pipeline/errors.h"
 #include "pipeline/passes.h"
+#include "techniques/shadow_volumes/volume_culling.h"
 #include "techniques/shadow_volumes/volume_geometry.h"
 #include "techniques/unshadowed.h"
 
@@ -25,6 +27,12 @@ std::vector<TechniqueParameter> ShadowVolumeTechnique::parameters() const {
       {"eye_correction", "1", "0 or 1", "zpass: start the count at the number of volumes containing the eye"},
       {"multiplicity", "repeat", "repeat or add_k",
        "a quad of multiplicity k: drawn k times (GL), or once with the stencil stage's add-k extension"},
+      {"cull", "0", "0 or 1",
+       "caster culling: triangles wholly in shadow in a coarse depth map from the light make no volume "
+       "(not for silhouette volumes)"},
+      {"clamp", "0", "0 or 1",
+       "receiver culling and clamping: volumes end just beyond the farthest visible point of their footprint; "
+       "triangles with none beyond them make no volume (silhouette volumes: clamped only)"},
   };
 }
 
@@ -37,7 +45,16 @@ struct Settings {
   VolumeMode mode = VolumeMode::General;
   bool eyeCorrection = true;
   bool addK = false;  // multiplicity=add_k
+  bool cull = false;   // caster culling against a coarse light depth map
+  bool clamp = false;  // receiver culling and clamping
 };
+
+// A 0 or 1 parameter.
+bool switchParameter(const ParameterSet& parameters, const std::string& name) {
+  const float value = parameters.number(name);
+  if (value != 0.0f && value != 1.0f) throw InputError("shadow-volume: " + name + " must be 0 or 1");
+  return value == 1.0f;
+}
 
 Settings settingsFrom(const ParameterSet& parameters) {
   Settings s;
@@ -53,6 +70,8 @@ Settings settingsFrom(const ParameterSet& parameters) {
   if (multiplicity != "repeat" && multiplicity != "add_k")
     throw InputError("shadow-volume: multiplicity must be 'repeat' or 'add_k', not '" + multiplicity + "'");
   s.addK = multiplicity == "add_k";
+  s.cull = switchParameter(parameters, "cull");
+  s.clamp = switchParameter(parameters, "clamp");
   return s;
 }
 
@@ -114,12 +133,42 @@ struct LightVolumes {
   int zpassMeshes = 0, zfailMeshes = 0;
 };
 
-LightVolumes sceneVolumes(const FrameRequest& request, std::span<const volumes::WeldedMesh> meshes, const Light& light,
-                          const Settings& s) {
+// Culling and clamping for one light (volume_culling.h): the caster map
+// and the grid of the G-buffer's visible points, as the settings ask.
+struct LightCulling {
+  LightDepthMap casterMap;
+  std::optional<volumes::ReceiverGrid> receivers;
+  volumes::CullOptions options;
+};
+
+void prepareCulling(RenderContext& context, const FrameRequest& request, const Light& light, const Settings& s,
+                    const Frame& frame, LightCulling& culling) {
+  const Scene& scene = *request.scene;
+  const volumes::ExtrusionLight extrusion = volumes::extrusionLightOf(light);
+  const glm::dvec3 sceneMin(scene.boundsMin), sceneMax(scene.boundsMax);
+  culling.options.mode = s.mode;
+  culling.options.marginWorld = volumes::kMarginOfSceneSize * glm::length(sceneMax - sceneMin);
+  // z-pass: meshes whose volumes hold the eye stay whole (its correction).
+  if (s.counting == Counting::ZPass) culling.options.eye = glm::dvec3(request.camera.eye);
+  if (s.cull) {
+    volumes::renderCasterCullingMap(context, scene, light, s.mode, culling.casterMap);
+    culling.options.casterMap = &culling.casterMap;
+  }
+  if (s.clamp) {
+    culling.receivers = volumes::receiverGridOf(extrusion, frame.position, sceneMin, sceneMax);
+    culling.options.receivers = &*culling.receivers;
+  }
+}
+
+LightVolumes sceneVolumes(RenderContext& context, const FrameRequest& request,
+                          std::span<const volumes::WeldedMesh> meshes, const Light& light, const Settings& s,
+                          const Frame& frame, ShadowVolumeFill& fill) {
   LightVolumes result;
   result.zpass.repeatMultiples = result.zfail.repeatMultiples = !s.addK;
   const volumes::ExtrusionLight extrusion = volumes::extrusionLightOf(light);
   const std::array<glm::dvec3, 4> nearCorners = nearRectangle(request);
+  LightCulling culling;
+  if (s.cull || s.clamp) prepareCulling(context, request, light, s, frame, culling);
   for (size_t m = 0; m < meshes.size(); ++m) {
     const MeshInstance& mesh = request.scene->meshes[m];
     const bool zfail = s.counting == Counting::ZFail ||
@@ -127,9 +176,22 @@ LightVolumes sceneVolumes(const FrameRequest& request, std::span<const volumes::
                         volumes::volumeMayReachRectangle(glm::dvec3(mesh.boundsMin), glm::dvec3(mesh.boundsMax),
                                                          extrusion, nearCorners));
     // z-pass draws the light caps too: a caster the G-buffer culls lets the
-    // eye ray into its volume through its light cap.
-    volumes::appendVolume(meshes[m], int32_t(m), extrusion, s.mode,
-                          zfail ? volumes::Caps::LightAndDark : volumes::Caps::Light, zfail ? result.zfail : result.zpass);
+    // eye ray into its volume through its light cap (and, clamped, the
+    // finite dark caps: an eye ray can leave the volume through one).
+    volumes::VolumeGeometry& target = zfail ? result.zfail : result.zpass;
+    if (s.cull || s.clamp) {
+      volumes::CullCounts counts;
+      const volumes::CulledMesh culled = volumes::cullAndClamp(meshes[m], extrusion, culling.options, counts);
+      volumes::appendVolume(culled.mesh, int32_t(m), extrusion, s.mode,
+                            zfail ? volumes::Caps::LightAndDark : volumes::Caps::LightAndFiniteDark, target,
+                            culled.reach);
+      fill.culledInShadow += counts.inShadow;
+      fill.culledNoReceiver += counts.noReceiver;
+      fill.clampedVertices += counts.clampedVertices;
+    } else {
+      volumes::appendVolume(meshes[m], int32_t(m), extrusion, s.mode,
+                            zfail ? volumes::Caps::LightAndDark : volumes::Caps::Light, target);
+    }
     ++(zfail ? result.zfailMeshes : result.zpassMeshes);
   }
   return result;
@@ -236,7 +298,7 @@ void countVolumes(RenderContext& context, const FrameRequest& request, std::span
   clear.clearColor = clear.clearDepth = false;
   clear.stencil = stencilClearValue(meshes, light, s, request.camera.eye);
   context.rasterizer.clear(gbuffer, clear);
-  const LightVolumes volumes = sceneVolumes(request, meshes, light, s);
+  const LightVolumes volumes = sceneVolumes(context, request, meshes, light, s, frame, fill);
   fill.zpassMeshes += volumes.zpassMeshes;
   fill.zfailMeshes += volumes.zfailMeshes;
   fill.sideQuads += volumes.zpass.sideQuadCount + volumes.zfail.sideQuadCount;

@@ -53,6 +53,22 @@
 //                     once per k with the stencil stage's operation value k
 //                     (raster/render_state.h StencilFace::opValue, this
 //                     project's extension); the counts are identical (default repeat)
+//   cull              0 or 1: caster culling (Lloyd et al. 2004): triangles
+//                     wholly in shadow in a coarse depth map from the light
+//                     (512 texels a side, fitLightView) make no volume; not
+//                     for silhouette volumes (default 0)
+//   clamp             0 or 1: receiver culling and clamping (Lloyd et al.
+//                     2004; Eisemann and Decoret 2006; Stich et al. 2007):
+//                     each volume ends just beyond the farthest visible point
+//                     in its footprint, and triangles with none beyond them
+//                     make no volume (silhouette volumes: clamped only)
+//                     (default 0)
+//   With cull or clamp on, the volumes are shorter or missing where no
+//   visible point needs them (techniques/shadow_volumes/volume_culling.h):
+//   the lit/shadowed answer is the same, but the stencil no longer holds the
+//   Embree crossing counts. z-pass then also draws the finite dark caps, and
+//   leaves whole the meshes whose volumes hold the eye (its correction
+//   counts infinite volumes). ShadowVolumeFill counts what each test removed.
 // Expected artifacts: count errors of one along mesh edges, where a volume
 // face passes through the very surface and the rasterizer and the truth
 // decide the touching pixel differently (also where an eye ray grazes an
@@ -88,6 +104,9 @@ struct ShadowVolumeFill {
   int64_t stencilWrites = 0;  // fragments that changed a stencil value
   int64_t sideQuads = 0;      // quads drawn, multiplicities included
   int zpassMeshes = 0, zfailMeshes = 0;  // meshes counted each way
+  // cull=1 and clamp=1 (volume_culling.h): volume triangles culled by each
+  // test, and welded vertices whose extrusion was clamped to a finite reach.
+  int64_t culledInShadow = 0, culledNoReceiver = 0, clampedVertices = 0;
 };
 
 // ShadowVolumeTechnique::render, returning the fill.
