@@ -28,8 +28,8 @@ std::vector<TechniqueParameter> ShadowVolumeTechnique::parameters() const {
       {"multiplicity", "repeat", "repeat or add_k",
        "a quad of multiplicity k: drawn k times (GL), or once with the stencil stage's add-k extension"},
       {"cull", "0", "0 or 1",
-       "caster culling: triangles wholly in shadow in a coarse depth map from the light make no volume "
-       "(not for silhouette volumes)"},
+       "caster culling: triangles wholly in shadow (in a coarse depth map from the light, or behind their own "
+       "closed mesh) make no volume (not for silhouette volumes)"},
       {"clamp", "0", "0 or 1",
        "receiver culling and clamping: volumes end just beyond the farthest visible point of their footprint; "
        "triangles with none beyond them make no volume (silhouette volumes: clamped only)"},

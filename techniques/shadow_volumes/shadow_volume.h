@@ -55,8 +55,9 @@
 //                     project's extension); the counts are identical (default repeat)
 //   cull              0 or 1: caster culling (Lloyd et al. 2004): triangles
 //                     wholly in shadow in a coarse depth map from the light
-//                     (512 texels a side, fitLightView) make no volume; not
-//                     for silhouette volumes (default 0)
+//                     (512 texels a side, fitLightView), and general
+//                     volumes' away-facing triangles of closed meshes, make no
+//                     volume; not for silhouette volumes (default 0)
 //   clamp             0 or 1: receiver culling and clamping (Lloyd et al.
 //                     2004; Eisemann and Decoret 2006; Stich et al. 2007):
 //                     each volume ends just beyond the farthest visible point

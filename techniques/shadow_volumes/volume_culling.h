@@ -13,7 +13,10 @@
 //     the light), so no count goes from nonzero to zero. Conservative up to
 //     the map's sampling: a map texel's depth is its centre's, so a hole in
 //     the occluder (or a crease of the nearest surface) narrower than a
-//     texel, between texel centres, is taken as closed.
+//     texel, between texel centres, is taken as closed. For general volumes
+//     the away-facing triangles of a closed mesh oriented outwards count as
+//     wholly in shadow too, exactly: a ray from one towards the light runs
+//     into the mesh and leaves it through a light-facing triangle.
 //   receiver culling: the only receivers are the G-buffer's visible points.
 //     A light-space grid (ReceiverGrid) holds, per cell, the farthest
 //     receiver's depth from the light. A triangle whose footprint holds no
@@ -41,7 +44,11 @@
 // s_i), both at least min t_i, min s_i. A margin (kReachMargin and
 // kMarginOfSceneSize) keeps receivers on the cap inside.
 // Modes: culling removes triangles from the mesh given to appendVolume, so
-// triangles and general volumes stay exact for the remaining triangles;
+// triangles and general volumes stay exact for the remaining triangles.
+// Removing part of a surface cuts it open, and in the general method every
+// cut edge whose counter was 0 gets a quad: there each combination of the
+// three removals is tried per mesh and the one leaving the fewest quads is
+// applied (often none, or only the closed meshes' away-facing halves);
 // silhouette volumes are only clamped, never culled (removing a triangle
 // would open the closed mesh they rely on). Triangles volumes count only
 // light-facing triangles, so their caster map holds only light-facing
