@@ -191,6 +191,42 @@ TEST(ShadowVolumeCulling, TriangleBehindABiggerOccluderIsCulledByTheMap) {
   EXPECT_EQ(counts.inShadow, 1);
 }
 
+// A closed cube's away-facing half is wholly in its own shadow: general
+// volumes lose it and keep the silhouette, each quad once (Bergeron's
+// counter 2 becomes 1). Turned inside out, the cube is not culled so.
+TEST(ShadowVolumeCulling, ClosedMeshLosesItsAwayFacingHalf) {
+  Scene scene;
+  scene.materials.emplace_back();
+  MeshInstance cube;
+  test::square_occluder_detail::addBox(cube, glm::vec3(0.0f), glm::vec3(1.0f));
+  scene.meshes = {cube};
+  Light sun;
+  sun.type = Light::Type::Directional;
+  sun.direction = glm::normalize(glm::vec3(-1.0f, -2.0f, -3.0f));
+  scene.lights = {sun};
+  scene.updateBounds();
+  RenderContext context({2, 32});
+  LightDepthMap map;
+  volumes::renderCasterCullingMap(context, scene, sun, VolumeMode::General, map);
+  volumes::CullOptions options;
+  options.casterMap = &map;
+  options.marginWorld = kMargin;
+  const volumes::ExtrusionLight light = volumes::extrusionLightOf(sun);
+  const volumes::WeldedMesh welded = volumes::weldMesh(cube.positions, cube.indices);
+  volumes::CullCounts counts;
+  const volumes::CulledMesh culled = volumes::cullAndClamp(welded, light, options, counts);
+  EXPECT_EQ(counts.inShadow, 6);
+  const auto quads = volumes::sideQuads(culled.mesh, volumes::triangleFacings(culled.mesh, light), VolumeMode::General);
+  EXPECT_EQ(quads.size(), 6u);
+  for (const volumes::SideQuad& q : quads) EXPECT_EQ(q.multiplicity, 1);
+  // Inside out: every triangle reversed.
+  volumes::WeldedMesh inverted = welded;
+  for (auto& tri : inverted.triangles) std::swap(tri[1], tri[2]);
+  volumes::CullCounts invertedCounts;
+  EXPECT_EQ(volumes::cullAndClamp(inverted, light, options, invertedCounts).mesh.triangles.size(), 12u);
+  EXPECT_EQ(invertedCounts.inShadow, 0);
+}
+
 // ---- Clamped volumes are closed ---------------------------------------------------
 
 // Every directed edge of the sides and caps is matched by the reverse edge
@@ -336,7 +372,10 @@ TEST(ShadowVolumeCulling, SquareOccluderSameAnswers) {
 TEST(ShadowVolumeCulling, DefaultSceneSameAnswers) {
   Scene scene = makeDefaultScene();
   addDefaultViewAndLights(scene);
-  for (const char* counting : {"zpass", "zfail"}) expectSameAnswers(scene, {std::string("counting=") + counting}, 2);
+  for (const char* counting : {"zpass", "zfail", "mixed"}) {
+    expectSameAnswers(scene, {std::string("counting=") + counting}, 2);
+  }
+  expectSameAnswers(scene, {"counting=zfail", "multiplicity=add_k"}, 2);
 }
 
 TEST(ShadowVolumeCulling, OpenAndNonManifoldSceneSameAnswers) {
