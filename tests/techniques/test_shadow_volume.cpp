@@ -12,6 +12,7 @@
 #include "pipeline/errors.h"
 #include "pipeline/report/classify.h"
 #include "pipeline/truth/ground_truth.h"
+#include "open_meshes_scene.h"
 #include "square_occluder_scene.h"
 #include "technique_test_util.h"
 #include "techniques/shadow_volumes/shadow_volume.h"
@@ -22,6 +23,8 @@ namespace {
 
 using volumes::Facing;
 using volumes::VolumeMode;
+using test::fan;
+using test::openAndNonManifoldScene;
 
 // ---- Tiny meshes ------------------------------------------------------------------
 
@@ -38,20 +41,6 @@ MeshInstance openQuad(float y) {
   MeshInstance quad;
   test::square_occluder_detail::addQuad(quad, {{{0, y, 0}, {1, y, 0}, {1, y, 1}, {0, y, 1}}}, {0, 1, 0});
   return quad;
-}
-
-// Three triangles sharing the edge (0,0,0)-(0,0,1), each running it from
-// (0,0,0) to (0,0,1), their third vertices at these angles about the z axis.
-MeshInstance fan(std::initializer_list<float> anglesDegrees) {
-  MeshInstance mesh;
-  mesh.positions = {{0, 0, 0}, {0, 0, 1}};
-  for (float angle : anglesDegrees) {
-    const float radians = glm::radians(angle);
-    mesh.indices.insert(mesh.indices.end(), {0, 1, uint32_t(mesh.positions.size())});
-    mesh.positions.emplace_back(std::cos(radians), std::sin(radians), 0.0f);
-  }
-  mesh.normals.assign(mesh.positions.size(), glm::vec3(0, 0, 1));
-  return mesh;
 }
 
 volumes::WeldedMesh welded(const MeshInstance& mesh) { return volumes::weldMesh(mesh.positions, mesh.indices); }
@@ -378,12 +367,6 @@ TEST(ShadowVolume, NearPlaneInAVolumeThatTheEyeIsNotIn) {
 }
 
 // ---- Open and non-manifold meshes ------------------------------------------------
-
-// The built-in open-meshes scene (pipeline/default_scene.h): a single-sided
-// quad facing away from the sun (it casts, but makes no volume unless unlit
-// triangles do), a fan of three lit fins sharing one edge (non-manifold)
-// and an open box.
-Scene openAndNonManifoldScene() { return makeOpenMeshScene(); }
 
 TEST(ShadowVolume, GeneralMethodIsRightOnOpenAndNonManifoldMeshes) {
   const Scene scene = openAndNonManifoldScene();
