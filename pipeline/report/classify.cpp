@@ -196,6 +196,10 @@ Classification classify(const Frame& frame, const truth::TruthFrame& truth, std:
       const int difference = int(int8_t(uint8_t(unsigned(frame.stencil[p]) - unsigned(expected))));
       ++result.stencilErrorHistogram[difference];
       if (difference != 0) ++result.stencilCountErrors;
+      if (expected != 0 && expected % 256 == 0) {
+        ++result.stencilWrappedToZero;
+        result.stencilWrappedToZeroPixels.push_back(p);
+      }
     }
   }
   if (counts.counted) {

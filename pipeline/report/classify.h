@@ -52,7 +52,10 @@
 // stencil holds at a pixel (one of the three below, chosen by the technique's
 // counting method); the histogram is of (stencil - expected) in 8-bit
 // wrapping arithmetic, read as a signed value in [-128, 127], since GL's
-// INCR_WRAP/DECR_WRAP count modulo 256.
+// INCR_WRAP/DECR_WRAP count modulo 256. A pixel whose expected count is a
+// nonzero multiple of 256 is listed apart (stencilWrappedToZero): its
+// correct 8-bit stencil reads 0, which a technique must take for lit, so the
+// false light there is the 8-bit limit, not the technique's error.
 //
 // Everything is a pure function of its inputs: same inputs, same figures.
 #pragma once
@@ -140,6 +143,10 @@ struct Classification {
   bool stencilChecked = false;
   std::map<int, int64_t> stencilErrorHistogram;  // (stencil - expected) -> pixels, counted pixels only
   int64_t stencilCountErrors = 0;                // counted pixels where the difference is not 0
+  // Counted pixels whose expected count is a nonzero multiple of 256: no
+  // 8-bit stencil tells them from 0. Their indices (row-major), increasing.
+  int64_t stencilWrappedToZero = 0;
+  std::vector<size_t> stencilWrappedToZeroPixels;
 };
 
 // Throws std::invalid_argument when the frame and the truth differ in size or

@@ -124,6 +124,15 @@ std::string cropsHtml(const DiffView& view, const ImageRgba8& errors) {
   return html + "</div>\n";
 }
 
+// The stencil check's figures beyond the metrics table: the pixels that
+// an 8-bit stencil cannot get right (classify.h).
+std::string stencilSectionHtml(const Classification& c) {
+  return fmt::format(
+      "<h2>Stencil</h2>\n<p id=\"stencil-wrapped\">{} pixels hold a true count that is a nonzero multiple of 256: "
+      "no 8-bit stencil tells them from 0.</p>\n",
+      c.stencilWrappedToZero);
+}
+
 // Text for a <script> element: "</" cannot close it early.
 std::string scriptSafe(std::string text) {
   for (size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) text.replace(at, 2, "<\\/");
@@ -152,6 +161,7 @@ std::string diffSection(const DiffView& view) {
   html += figure(causes, "cause of each false pixel", legend(causeLegend()));
   html += "</div>\n<h2>Worst regions</h2>\n" + cropsHtml(view, errors);
   html += "<h2>Metrics</h2>\n" + metricsTableHtml(m);
+  if (view.classification.stencilChecked) html += stencilSectionHtml(view.classification);
   return html;
 }
 

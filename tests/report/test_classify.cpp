@@ -179,6 +179,41 @@ TEST(Classify, StencilCountHistogram) {
   EXPECT_FALSE(expectedStencilByName("nope"));
 }
 
+// Counts that a nonzero multiple of 256 leaves at 0 in an 8-bit stencil:
+// the stencil reads 0 there and is right modulo 256, so the histogram cannot
+// show them; they are counted apart.
+TEST(Classify, StencilCountsThatWrapToZeroAreCountedApart) {
+  Frame frame = makeFrame(kW, kH, kNothing);  // every stencil 0, every pixel lit
+  truth::TruthFrame truth = makeTruth(kW, kH, kNothing);
+  // By hand: 256 light-facing crossings at 3 pixels, 512 at one, 255 and
+  // 257 (not multiples) at two more, 0 everywhere else.
+  for (const size_t p : {size_t(5), size_t(17), size_t(40)}) truth.crossingsLightFacing[p] = 256;
+  truth.crossingsLightFacing[63] = 512;
+  truth.crossingsLightFacing[1] = 255;
+  truth.crossingsLightFacing[2] = 257;
+  for (const size_t p : {size_t(1), size_t(2), size_t(5), size_t(17), size_t(40), size_t(63)})
+    truth.visibility[p] = 0.0f;
+  ClassifyOptions options;
+  options.expectedStencil = expectedClosedVolumes;
+  const Classification c = classify(frame, truth, downLight(), options);
+  EXPECT_EQ(c.stencilWrappedToZero, 4);
+  EXPECT_EQ(c.stencilWrappedToZeroPixels, (std::vector<size_t>{5, 17, 40, 63}));
+  // 255 and 257 read as -1 and +1 modulo 256 against the stencil's 0; the
+  // four wrapped pixels agree with it (difference 0).
+  EXPECT_EQ(c.stencilCountErrors, 2);
+  EXPECT_EQ(c.stencilErrorHistogram.at(0), kW * kH - 2);
+  // The lit stencil there is false light: the 8-bit limit, counted as usual.
+  EXPECT_EQ(c.counts.falseLight(), 6);
+  // Signed volumes: 256 light-facing minus 512 away-facing is -256, a
+  // nonzero multiple too; without a stencil check nothing is counted.
+  truth.crossingsAwayFacing[5] = 512;
+  options.expectedStencil = expectedSignedVolumes;
+  EXPECT_EQ(classify(frame, truth, downLight(), options).stencilWrappedToZeroPixels,
+            (std::vector<size_t>{5, 17, 40, 63}));
+  options.expectedStencil = {};
+  EXPECT_EQ(classify(frame, truth, downLight(), options).stencilWrappedToZero, 0);
+}
+
 TEST(Classify, Deterministic) {
   const Frame frame = makeFrame(kW, kH, [](int x, int y) { return (x * 7 + y * 3) % 5 < 2; });
   const truth::TruthFrame truth = makeTruth(kW, kH, [](int x, int y) { return (x + y) % 4 == 0; });

@@ -77,6 +77,18 @@ TEST_F(HtmlReport, DiffPageIsSelfContainedAndHoldsTheMetrics) {
   EXPECT_EQ(files, 1u);
 }
 
+// A stencil check shows the pixels whose true count an 8-bit stencil
+// reads as 0; without one the section is left out.
+TEST_F(HtmlReport, DiffPageShowsStencilCountsThatWrapToZero) {
+  DiffView view = sampleView();
+  EXPECT_EQ(diffSection(view).find("id=\"stencil-wrapped\""), std::string::npos);
+  view.classification.stencilChecked = true;
+  view.classification.stencilWrappedToZero = 37;
+  EXPECT_NE(diffSection(view).find("<p id=\"stencil-wrapped\">37 pixels hold a true count that is a nonzero "
+                                   "multiple of 256: no 8-bit stencil tells them from 0.</p>"),
+            std::string::npos);
+}
+
 TEST_F(HtmlReport, SweepPageInlinesChartJs) {
   Sweep sweep;
   sweep.ranges = {parseParameterRange("offset_units=-4:0:2")};
