@@ -8,6 +8,7 @@ add_executable(test_techniques
   test_shadow_map.cpp
   test_shadow_map_bias.cpp
   test_shadow_volume.cpp
+  test_shadow_volume_counts.cpp
   test_unshadowed.cpp
 )
 target_link_libraries(test_techniques PRIVATE shadowlab_techniques shadowlab_truth shadowlab_report GTest::gtest_main)
