@@ -13,16 +13,19 @@
 //   general     two: every triangle crossed, top and bottom.
 // Each probe names a floor point and the number k of boxes above it, by
 // hand; its expected stencil is k, k or 2k. Probes lie at least 0.3 world
-// units (in x) and 0.4 (in z) from every footprint edge and from the top
-// faces' diagonals (where the triangles mode's two volumes of one face
-// meet): at least 3 pixels at these cameras (the pixel spacing is noted per
-// camera), so every pixel within 1 of the probe's (the 3 x 3 block that
-// expectCounts reads) has the probe's count. The probe pixel is the floor
-// point projected by the camera's clipFromWorld (probePixel), and the test
-// checks that the G-buffer saw the floor there, within 0.1 of the point.
+// units from every footprint edge (0.4 from edges across the view, where
+// the floor's pixels are longer) and from the top faces' diagonals (where
+// the triangles mode's two volumes of one face meet): at least 2 pixels at
+// these cameras (the pixel spacing is noted per camera), so every pixel of
+// the 3 x 3 block around the probe's (what expectCount reads) has the
+// probe's count. The probe pixel is the floor point projected by the
+// camera's clipFromWorld (probePixel), and the test checks that the
+// G-buffer saw the floor there, within 0.1 of the point.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -361,6 +364,7 @@ Scene pointLightScene(const glm::vec3& lampWorld) {
 struct PointCase {
   std::string name;
   glm::vec3 lampWorld;
+  bool behindTheCamera = false;
   std::vector<Probe> probes;  // `boxes`: boxes the segment to the lamp passes through
 };
 
@@ -370,6 +374,7 @@ std::vector<PointCase> pointCases() {
       // between the boxes, above their tops.
       {"lamp in the frustum between the boxes",
        {0.0f, 2.5f, 0.0f},
+       false,
        {
            // Q = (3.5, 0, 0.2): x in A for s in [0.29, 0.57], y for [0.2, 0.6], z
            // always: through A's faces x = 2.5 (away) and x = 1.5 (facing).
@@ -385,6 +390,7 @@ std::vector<PointCase> pointCases() {
       // 4), has a negative dot product with the view direction (0, -5.5, -8)).
       {"lamp behind the camera",
        {0.0f, 4.0f, 12.0f},
+       true,
        {
            // Q = (3, 0, -5.5): y in A for s in [0.125, 0.375], z for [0.286,
            // 0.343], where x = 3 (1 - s) is in [1.97, 2.14]: through A's
@@ -423,8 +429,7 @@ TEST(ShadowVolumeCount, PointLightsInTheFrustumAndBehindTheCamera) {
     const Scene scene = pointLightScene(c.lampWorld);
     // Where the lamp is: in front of the camera and inside the image, or behind it.
     const glm::vec4 lampClip = cameraClipFromWorld(requestFor(scene)) * glm::vec4(c.lampWorld, 1.0f);
-    const bool behind = c.lampWorld.z > 10.0f;
-    if (behind) {
+    if (c.behindTheCamera) {
       EXPECT_LT(lampClip.w, 0.0f) << c.name;
     } else {
       ASSERT_GT(lampClip.w, 0.0f) << c.name;
@@ -529,7 +534,10 @@ TEST(ShadowVolumeCount, WrappingCountsSurviveMoreThan255Faces) {
 // is the 8-bit limit, classified as ordinary false light.
 Scene stackOf128() {
   std::vector<Box> boxes;
-  for (int j = 0; j < 128; ++j) boxes.push_back({{-1.0f, 3.0f + 0.02f * float(j), -1.0f}, {1.0f, 3.01f + 0.02f * float(j), 1.0f}});
+  for (int j = 0; j < 128; ++j) {
+    const float y = 3.0f + 0.02f * float(j);
+    boxes.push_back({{-1.0f, y, -1.0f}, {1.0f, y + 0.01f, 1.0f}});
+  }
   return boxScene(boxes, cameraBelowTheBoxes(), sunStraightDown());
 }
 
@@ -554,7 +562,8 @@ std::pair<double, double> footprintPixels(const Scene& scene) {
 
 TEST(ShadowVolumeCount, CountsOf256ReadAsZeroAndAreReported) {
   const Scene scene = stackOf128();
-  const Probe under{{0.3, 0, -0.4}, 128}, beside{{1.6, 0, 0.2}, 0};  // under the stack (0.5 from its diagonal); 0.6 beside it
+  // Under the stack (0.5 from its tops' diagonal x = z), and 0.6 beside it.
+  const Probe under{{0.3, 0, -0.4}, 128}, beside{{1.6, 0, 0.2}, 0};
   const auto [area, perimeter] = footprintPixels(scene);
   for (const std::string counting : {"zpass", "zfail"}) {
     for (const std::string volume : kVolumes) {
