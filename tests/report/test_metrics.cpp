@@ -42,6 +42,7 @@ DiffMetrics sampleMetrics() {
   m.stencilChecked = true;
   m.stencilErrorHistogram = {{-2, 5}, {0, 990}, {1, 5}};
   m.stencilCountErrors = 10;
+  m.stencilWrappedToZero = 3;
   m.stencilFill = StencilFill{64000, 1.0, 17};
   m.truthRays = 123456;
   m.failPercent = 5.0;
@@ -61,6 +62,7 @@ TEST(Metrics, JsonRoundTrip) {
   EXPECT_TRUE(std::isinf(back.camera.farPlane));
   EXPECT_EQ(back.failCountErrors, m.failCountErrors);
   EXPECT_EQ(back.stencilFill, m.stencilFill);
+  EXPECT_EQ(back.stencilWrappedToZero, 3);
   // Member order is the documented one.
   EXPECT_EQ(json.begin().key(), "scene");
   EXPECT_EQ(json["camera"]["far"], "inf");
