@@ -5,8 +5,9 @@
 # of culling and clamping, each judged against the Embree truth pixel for
 # pixel and count for count. Writes OUT_DIR/index.html linking every report,
 # and OUT_DIR/summary.txt: per scene and configuration the judged pixels,
-# the false percentage, the stencil count errors and the stencil fill
-# (fragments per pixel, every light).
+# the false percentage, the stencil count errors (all, and those at a count
+# edge, where a face grazes the pixel) and the stencil fill (fragments per
+# pixel, every light).
 #   usage: tools/shadow_volume_study.sh [OUT_DIR]   (default out/shadow-volumes in the checkout)
 # Environment: SHADOWLAB (the binary, default build/tools/shadowlab),
 # SHADOWLAB_SHARED (the shared folder, default ../shared), STUDY_WIDTH and
@@ -22,7 +23,6 @@ shared=${SHADOWLAB_SHARED:-../shared}
 width=${STUDY_WIDTH:-640}
 height=${STUDY_HEIGHT:-360}
 [[ -x $shadowlab ]] || { echo "shadow_volume_study: $shadowlab is not built" >&2; exit 2; }
-mkdir -p "$out"
 
 # The scenes: the view and the judged light (whose stencil is checked).
 zdm2="$shared/scenes/sauerbraten_zdm2/zdm2.glb"
@@ -49,6 +49,7 @@ read -ra scenes <<<"${STUDY_SCENES:-${all_scenes[*]}}"
 for scene in "${scenes[@]}"; do
   [[ -n ${view[$scene]:-} ]] || { echo "shadow_volume_study: unknown scene '$scene' (${all_scenes[*]})" >&2; exit 2; }
 done
+mkdir -p "$out"
 
 # The configurations: a label, the technique's settings, the count a correct
 # stencil holds (classify.h: light-facing crossings for per-triangle and
@@ -89,7 +90,8 @@ for scene in "${scenes[@]}"; do
   read -ra flags <<<"${view[$scene]}"
   flags+=(--width "$width" --height "$height")
   printf '\n== %s: %s\n' "$scene" "${view[$scene]}" >>"$summary"
-  printf '%-30s %8s %9s %12s %14s\n' configuration judged "false %" "count errors" "fill per px" >>"$summary"
+  printf '%-30s %8s %9s %12s %9s %12s\n' configuration judged "false %" "count errors" "at edges" "fill per px" \
+    >>"$summary"
   for config in "${configs[@]}"; do
     IFS='|' read -r label settings count <<<"$config"
     sets=()
@@ -100,9 +102,10 @@ for scene in "${scenes[@]}"; do
       || { cat "$out/.stderr" >&2; exit 1; }
     metrics="$out/$report/metrics.json"
     errors=$(figure "$metrics" count_errors)
-    [[ $count == none ]] && errors="-"
-    printf '%-30s %8s %9.3f %12s %14.2f\n' "$label" "$(figure "$metrics" counted)" \
-      "$(figure "$metrics" false_percent)" "$errors" "$(figure "$metrics" per_pixel)" >>"$summary"
+    at_edges=$(figure "$metrics" count_errors_at_edges)
+    [[ $count == none ]] && errors="-" && at_edges="-"
+    printf '%-30s %8s %9.3f %12s %9s %12.2f\n' "$label" "$(figure "$metrics" counted)" \
+      "$(figure "$metrics" false_percent)" "$errors" "$at_edges" "$(figure "$metrics" per_pixel)" >>"$summary"
     links+=("$report|$scene: $settings")
   done
 done

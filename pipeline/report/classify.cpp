@@ -113,6 +113,35 @@ std::vector<uint8_t> trueShadowBoundary(const Frame& frame, const truth::TruthFr
   return boundary;
 }
 
+// ---- Count edges -------------------------------------------------------------------
+
+std::vector<uint8_t> countEdges(const Frame& frame, const truth::TruthFrame& truth, const ExpectedStencil& expected) {
+  const int width = frame.width, height = frame.height;
+  const size_t pixels = size_t(width) * size_t(height);
+  std::vector<int> count(pixels, 0);
+  for (size_t p = 0; p < pixels; ++p)
+    if (covered(frame, p)) count[p] = expected(truth, p);
+  std::vector<uint8_t> edge(pixels, 0);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const size_t p = size_t(y) * size_t(width) + size_t(x);
+      if (!covered(frame, p)) continue;
+      for (int dy = -1; dy <= 1 && !edge[p]; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+          const size_t q = size_t(ny) * size_t(width) + size_t(nx);
+          if (!covered(frame, q) || count[q] != count[p]) {
+            edge[p] = 1;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return edge;
+}
+
 // ---- Classification --------------------------------------------------------------
 
 Classification classify(const Frame& frame, const truth::TruthFrame& truth, std::span<const Light> lights,
@@ -135,6 +164,8 @@ Classification classify(const Frame& frame, const truth::TruthFrame& truth, std:
   result.nearBoundary =
       dilate(trueShadowBoundary(frame, truth, options.light), frame.width, frame.height, options.aliasingRadius);
   result.stencilChecked = bool(options.expectedStencil);
+  const std::vector<uint8_t> edges =
+      options.expectedStencil ? countEdges(frame, truth, options.expectedStencil) : std::vector<uint8_t>();
   ClassCounts& counts = result.counts;
   double absSum = 0.0, squareSum = 0.0;
 
@@ -197,7 +228,11 @@ Classification classify(const Frame& frame, const truth::TruthFrame& truth, std:
       const int expected = options.expectedStencil(truth, p);
       const int difference = int(int8_t(uint8_t(unsigned(frame.stencil[p]) - unsigned(expected))));
       ++result.stencilErrorHistogram[difference];
-      if (difference != 0) ++result.stencilCountErrors;
+      if (difference != 0) {
+        ++result.stencilCountErrors;
+        result.stencilCountErrorsAtEdges += edges[p];
+        result.stencilErrors.push_back({p, int(frame.stencil[p]), expected, edges[p] != 0});
+      }
       if (expected != 0 && expected % 256 == 0) {
         ++result.stencilWrappedToZero;
         result.stencilWrappedToZeroPixels.push_back(p);

@@ -134,6 +134,15 @@ struct ClassCounts {
   bool operator==(const ClassCounts&) const = default;
 };
 
+// A counted pixel whose stencil differs from the expected count.
+struct StencilError {
+  size_t pixel = 0;       // row-major index
+  int stencil = 0;        // what the technique's stencil holds
+  int expected = 0;       // the truth's count (not reduced modulo 256)
+  bool atCountEdge = false;  // the true count changes within one pixel (countEdges)
+  bool operator==(const StencilError&) const = default;
+};
+
 struct Classification {
   int width = 0, height = 0;
   std::vector<PixelClass> pixelClass;  // per pixel, row 0 at the top
@@ -143,6 +152,11 @@ struct Classification {
   bool stencilChecked = false;
   std::map<int, int64_t> stencilErrorHistogram;  // (stencil - expected) -> pixels, counted pixels only
   int64_t stencilCountErrors = 0;                // counted pixels where the difference is not 0
+  // Of those, the ones at a count edge: a volume face or a surface edge
+  // passes within a pixel of the centre, where the rasterizer's fill rule
+  // and Embree's ray test may decide it differently (a grazing ray).
+  int64_t stencilCountErrorsAtEdges = 0;
+  std::vector<StencilError> stencilErrors;  // every one, row-major
   // Counted pixels whose expected count is a nonzero multiple of 256: no
   // 8-bit stencil tells them from 0. Their indices (row-major), increasing.
   int64_t stencilWrappedToZero = 0;
@@ -153,6 +167,11 @@ struct Classification {
 // light count, or the light index is out of range.
 Classification classify(const Frame& frame, const truth::TruthFrame& truth, std::span<const Light> lights,
                         const ClassifyOptions& options);
+
+// 1 where one of a covered pixel's 8 neighbours has no surface or another
+// expected count: where a count may change between the pixel's centre and
+// its edge.
+std::vector<uint8_t> countEdges(const Frame& frame, const truth::TruthFrame& truth, const ExpectedStencil& expected);
 
 // The 4-neighbour boundary mask of the truth's lit state for one light (1 on
 // both sides of every transition between covered pixels).

@@ -124,13 +124,34 @@ std::string cropsHtml(const DiffView& view, const ImageRgba8& errors) {
   return html + "</div>\n";
 }
 
-// The stencil check's figures beyond the metrics table: the pixels that
-// an 8-bit stencil cannot get right (classify.h).
+// The stencil check's figures beyond the metrics table: where the count
+// errors lie, the first of them (those away from count edges first), and
+// the pixels that an 8-bit stencil cannot get right (classify.h).
 std::string stencilSectionHtml(const Classification& c) {
-  return fmt::format(
-      "<h2>Stencil</h2>\n<p id=\"stencil-wrapped\">{} pixels hold a true count that is a nonzero multiple of 256: "
+  std::string html = fmt::format(
+      "<h2>Stencil</h2>\n<p id=\"stencil-errors\">{} count errors: {} at a count edge (the true count changes "
+      "within one pixel: a volume face or a surface edge grazes the pixel), {} elsewhere.</p>\n",
+      c.stencilCountErrors, c.stencilCountErrorsAtEdges, c.stencilCountErrors - c.stencilCountErrorsAtEdges);
+  std::vector<StencilError> listed = c.stencilErrors;
+  std::stable_sort(listed.begin(), listed.end(),
+                   [](const StencilError& a, const StencilError& b) { return !a.atCountEdge && b.atCountEdge; });
+  constexpr size_t kListed = 50;
+  if (!listed.empty()) {
+    html += fmt::format("<table id=\"stencil-error-list\">\n<tr><th>x</th><th>y</th><th>stencil</th><th>expected</th>"
+                        "<th>at a count edge</th></tr>\n");
+    for (size_t i = 0; i < std::min(listed.size(), kListed); ++i) {
+      const StencilError& e = listed[i];
+      html += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", e.pixel % size_t(c.width),
+                          e.pixel / size_t(c.width), e.stencil, e.expected, e.atCountEdge ? "yes" : "no");
+    }
+    html += "</table>\n";
+    if (listed.size() > kListed) html += fmt::format("<p>... and {} more.</p>\n", listed.size() - kListed);
+  }
+  html += fmt::format(
+      "<p id=\"stencil-wrapped\">{} pixels hold a true count that is a nonzero multiple of 256: "
       "no 8-bit stencil tells them from 0.</p>\n",
       c.stencilWrappedToZero);
+  return html;
 }
 
 // Text for a <script> element: "</" cannot close it early.

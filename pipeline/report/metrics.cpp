@@ -35,6 +35,7 @@ void setFigures(DiffMetrics& metrics, const Classification& classification) {
   metrics.stencilChecked = classification.stencilChecked;
   metrics.stencilErrorHistogram = classification.stencilErrorHistogram;
   metrics.stencilCountErrors = classification.stencilCountErrors;
+  metrics.stencilCountErrorsAtEdges = classification.stencilCountErrorsAtEdges;
   metrics.stencilWrappedToZero = classification.stencilWrappedToZero;
 }
 
@@ -167,6 +168,7 @@ Json toJson(const DiffMetrics& m) {
   Json& stencil = j["stencil"];
   stencil["checked"] = m.stencilChecked;
   stencil["count_errors"] = m.stencilCountErrors;
+  stencil["count_errors_at_edges"] = m.stencilCountErrorsAtEdges;
   stencil["wrapped_to_zero"] = m.stencilWrappedToZero;
   Json histogram = Json::object();
   for (const auto& [difference, pixels] : m.stencilErrorHistogram) histogram[std::to_string(difference)] = pixels;
@@ -221,6 +223,7 @@ DiffMetrics metricsFromJson(const Json& j) {
   const Json& stencil = j.at("stencil");
   m.stencilChecked = stencil.at("checked").get<bool>();
   m.stencilCountErrors = stencil.at("count_errors").get<int64_t>();
+  m.stencilCountErrorsAtEdges = stencil.at("count_errors_at_edges").get<int64_t>();
   m.stencilWrappedToZero = stencil.at("wrapped_to_zero").get<int64_t>();
   for (const auto& [difference, pixels] : stencil.at("histogram").items())
     m.stencilErrorHistogram[std::stoi(difference)] = pixels.get<int64_t>();
@@ -275,6 +278,8 @@ std::vector<std::pair<std::string, std::string>> metricsTable(const DiffMetrics&
     for (const auto& [difference, pixels] : m.stencilErrorHistogram)
       histogram += fmt::format("{}{:+d}: {}", histogram.empty() ? "" : ", ", difference, pixels);
     rows.emplace_back("stencil count errors (" + m.stencilCounting + ")", std::to_string(m.stencilCountErrors));
+    rows.emplace_back("of them at a count edge (a face grazing the pixel) / elsewhere",
+                      fmt::format("{} / {}", m.stencilCountErrorsAtEdges, m.stencilCountErrors - m.stencilCountErrorsAtEdges));
     rows.emplace_back("stencil - expected histogram", histogram);
     rows.emplace_back("true count a nonzero multiple of 256 (reads 0)", std::to_string(m.stencilWrappedToZero));
   }

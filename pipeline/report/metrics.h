@@ -54,6 +54,7 @@ struct DiffMetrics {
   bool stencilChecked = false;
   std::map<int, int64_t> stencilErrorHistogram;
   int64_t stencilCountErrors = 0;
+  int64_t stencilCountErrorsAtEdges = 0;  // of stencilCountErrors, at a count edge (classify.h)
   int64_t stencilWrappedToZero = 0;  // true count a nonzero multiple of 256 (classify.h)
   std::optional<StencilFill> stencilFill;  // techniques with stencil passes
   uint64_t truthRays = 0;

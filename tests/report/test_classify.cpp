@@ -179,6 +179,36 @@ TEST(Classify, StencilCountHistogram) {
   EXPECT_FALSE(expectedStencilByName("nope"));
 }
 
+// A count error next to a change of the true count (the shadow's edge
+// between columns 7 and 8, or a pixel without surface) is at a count edge;
+// one inside a region of equal counts is not.
+TEST(Classify, StencilCountErrorsAtCountEdges) {
+  Frame frame = makeFrame(kW, kH, kLeftHalf);
+  const truth::TruthFrame truth = makeTruth(kW, kH, kLeftHalf);
+  for (size_t p = 0; p < frame.stencil.size(); ++p) frame.stencil[p] = truth.crossingsLightFacing[p] ? 1 : 0;
+  const size_t inside = 3 * kW + 3, besideTheEdge = 3 * kW + 8, besideAHole = 6 * kW + 12;
+  frame.stencil[inside] = 2;
+  frame.stencil[besideTheEdge] = 1;
+  frame.stencil[besideAHole] = 4;
+  frame.position[5 * kW + 13].w = 0.0f;  // no surface at (13, 5)
+  ClassifyOptions options;
+  options.expectedStencil = expectedClosedVolumes;
+  const Classification c = classify(frame, truth, downLight(), options);
+  EXPECT_EQ(c.stencilCountErrors, 3);
+  EXPECT_EQ(c.stencilCountErrorsAtEdges, 2);
+  ASSERT_EQ(c.stencilErrors.size(), 3u);
+  EXPECT_EQ(c.stencilErrors[0], (StencilError{inside, 2, 1, false}));
+  EXPECT_EQ(c.stencilErrors[1], (StencilError{besideTheEdge, 1, 0, true}));
+  EXPECT_EQ(c.stencilErrors[2], (StencilError{besideAHole, 4, 0, true}));
+  const std::vector<uint8_t> edges = countEdges(frame, truth, expectedClosedVolumes);
+  for (int y = 0; y < kH; ++y) {
+    EXPECT_EQ(edges[size_t(y * kW + 7)], 1) << y;
+    EXPECT_EQ(edges[size_t(y * kW + 8)], 1) << y;
+    EXPECT_EQ(edges[size_t(y * kW + 2)], 0) << y;
+  }
+  EXPECT_EQ(edges[5 * kW + 13], 0) << "no surface: not judged";
+}
+
 // Counts that a nonzero multiple of 256 leaves at 0 in an 8-bit stencil:
 // the stencil reads 0 there and is right modulo 256, so the histogram cannot
 // show them; they are counted apart.

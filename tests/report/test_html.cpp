@@ -99,6 +99,15 @@ TEST_F(HtmlReport, DiffPageShowsStencilCountsThatWrapToZero) {
   EXPECT_EQ(diffSection(view).find("id=\"stencil-wrapped\""), std::string::npos);
   view.classification.stencilChecked = true;
   view.classification.stencilWrappedToZero = 37;
+  view.classification.stencilCountErrors = 2;
+  view.classification.stencilCountErrorsAtEdges = 1;
+  view.classification.stencilErrors = {{33, 2, 1, true}, {40, 3, 1, false}};
+  const std::string html = diffSection(view);
+  EXPECT_NE(html.find("2 count errors: 1 at a count edge"), std::string::npos);
+  // Listed away from edges first: (8, 1) before (1, 1) (the view is 32 wide).
+  EXPECT_LT(html.find("<tr><td>8</td><td>1</td><td>3</td><td>1</td><td>no</td></tr>"),
+            html.find("<tr><td>1</td><td>1</td><td>2</td><td>1</td><td>yes</td></tr>"));
+  EXPECT_NE(html.find("<tr><td>1</td><td>1</td><td>2</td><td>1</td><td>yes</td></tr>"), std::string::npos);
   EXPECT_NE(diffSection(view).find("<p id=\"stencil-wrapped\">37 pixels hold a true count that is a nonzero "
                                    "multiple of 256: no 8-bit stencil tells them from 0.</p>"),
             std::string::npos);

@@ -43,6 +43,7 @@ DiffMetrics sampleMetrics() {
   m.stencilErrorHistogram = {{-2, 5}, {0, 990}, {1, 5}};
   m.stencilCountErrors = 10;
   m.stencilWrappedToZero = 3;
+  m.stencilCountErrorsAtEdges = 8;
   m.stencilFill = StencilFill{64000, 1.0, 17};
   m.truthRays = 123456;
   m.failPercent = 5.0;
@@ -63,6 +64,7 @@ TEST(Metrics, JsonRoundTrip) {
   EXPECT_EQ(back.failCountErrors, m.failCountErrors);
   EXPECT_EQ(back.stencilFill, m.stencilFill);
   EXPECT_EQ(back.stencilWrappedToZero, 3);
+  EXPECT_EQ(back.stencilCountErrorsAtEdges, 8);
   // Member order is the documented one.
   EXPECT_EQ(json.begin().key(), "scene");
   EXPECT_EQ(json["camera"]["far"], "inf");

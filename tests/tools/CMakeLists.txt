@@ -3,9 +3,9 @@ add_test(NAME cli_end_to_end
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:shadowlab> ${PROJECT_SOURCE_DIR}/../shared)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 600)
 
-# Every shared scene rendered with every foundation technique.
+# Every shared scene rendered with every foundation technique; shadow volumes on zdm2.
 add_executable(test_scenes test_scenes.cpp)
-target_link_libraries(test_scenes PRIVATE shadowlab_techniques GTest::gtest_main)
+target_link_libraries(test_scenes PRIVATE shadowlab_techniques shadowlab_truth shadowlab_report GTest::gtest_main)
 target_compile_definitions(test_scenes PRIVATE SHADOWLAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

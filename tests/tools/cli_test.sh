@@ -294,4 +294,21 @@ for delay in 0.05 0.2 0.4 0.6 0.8 1.0 1.5 2.5; do
 done
 rm -f "$work"/.kept.exr.tmp-*  # a killed run cannot remove its temporary file
 
+# --- the shadow-volume study script, on two small built-in scenes ------------------
+study=$(dirname "$0")/../../tools/shadow_volume_study.sh
+if SHADOWLAB=$(realpath "$shadowlab") SHADOWLAB_SHARED=$(realpath "$shared") STUDY_WIDTH=64 STUDY_HEIGHT=36 \
+  STUDY_SCENES="open-meshes nested-volumes" bash "$study" "$work/study" >"$work/stdout" 2>"$work/stderr"; then
+  grep -q '^zfail-general ' "$work/study/summary.txt" && [[ -s $work/study/index.html ]] \
+    && [[ -s $work/study/open-meshes-zfail-general/fill.png ]] && [[ -s $work/study/nested-volumes-zpass-silhouette/index.html ]] \
+    && pass || fail "the study wrote its reports and summary"
+  # The uncorrected z-pass inside two volumes is the study's one badly false row.
+  awk '/== nested-volumes/ { on = 1 } on && $1 == "zpass-general-uncorrected" { exit !($3 > 50) }' \
+    "$work/study/summary.txt" && pass || fail "the study shows z-pass without the eye correction failing"
+else
+  fail "shadow_volume_study.sh: $(head -c 300 "$work/stderr")"
+fi
+SHADOWLAB=$(realpath "$shadowlab") STUDY_SCENES=nope bash "$study" "$work/study-bad" >/dev/null 2>"$work/stderr"
+[[ $? -eq 2 ]] && grep -q "unknown scene 'nope'" "$work/stderr" && [[ ! -e $work/study-bad ]] && pass \
+  || fail "the study refuses an unknown scene and writes nothing"
+
 summary "cli"

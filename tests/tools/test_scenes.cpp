@@ -1,12 +1,16 @@
 // Every scene in ../shared/scenes, rendered with every foundation technique
 // at a small size: the image covers the scene, holds no NaN, and the planar
-// shadow darkens part of its receiver.
+// shadow darkens part of its receiver. Then z-fail shadow volumes on the
+// zdm2 arena (open, non-manifold level geometry) against the truth, count
+// for count.
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
 #include "pipeline/gltf_loader.h"
+#include "pipeline/report/classify.h"
 #include "pipeline/scene_defaults.h"
+#include "pipeline/truth/ground_truth.h"
 #include "techniques/planar_shadow.h"
 #include "techniques/technique.h"
 #include "tests/shared_scene_files.h"
@@ -54,6 +58,52 @@ TEST_P(SceneRender, BothTechniquesDrawTheScene) {
 
 INSTANTIATE_TEST_SUITE_P(Shared, SceneRender, testing::ValuesIn(test::sharedSceneFiles(kScenes)), test::sceneTestName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SceneRender);
+
+// z-fail with the general method (every crossing counted) on the arena,
+// from above and from inside (the eye in two volumes of the sun), judged
+// for the sun: no count error away from a count edge (where a volume face
+// or a surface edge grazes the pixel, and the rasterizer's fill rule and
+// Embree's ray test may decide differently), and lit/shadowed right on at
+// least 99.9 % of the pixels.
+TEST(ShadowVolumeScenes, Zdm2CountsMatchTheTruthAwayFromCountEdges) {
+  const std::filesystem::path file = kScenes / "sauerbraten_zdm2" / "zdm2.glb";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is missing";
+  Scene scene = loadGltf(file);
+  addDefaultViewAndLights(scene);
+  const truth::GroundTruth groundTruth(scene);
+  const Technique* technique = findTechnique("shadow-volume");
+  struct View {
+    glm::vec3 eye, target;
+    float nearPlane, farPlane;
+  };
+  for (const View& view : {View{{0, 700, 500}, {0, 0, 0}, 0.0f, 0.0f}, View{{-300, 150, 250}, {100, 0, -100}, 1, 2000}}) {
+    FrameRequest request;
+    request.scene = &scene;
+    request.camera = scene.cameras.front();
+    request.camera.eye = view.eye;
+    request.camera.target = view.target;
+    if (view.nearPlane > 0.0f) {
+      request.camera.nearPlane = view.nearPlane;
+      request.camera.farPlane = view.farPlane;
+    }
+    request.lights = scene.lights;
+    request.width = 320;
+    request.height = 180;
+    RenderContext context({2, 32});
+    for (const char* counting : {"zfail", "mixed"}) {
+      const Frame frame = technique->render(context, request, technique->parse({std::string("counting=") + counting}));
+      const truth::TruthFrame truth = groundTruth.compute(frame, request.camera, request.lights, {});
+      report::ClassifyOptions options;
+      options.expectedStencil = report::expectedTriangleVolumes;
+      const report::Classification c = report::classify(frame, truth, request.lights, options);
+      const std::string what = std::string(counting) + " from " + std::to_string(view.eye.x) + "," +
+                               std::to_string(view.eye.y) + "," + std::to_string(view.eye.z);
+      EXPECT_GT(c.counts.counted, 20000) << what;
+      EXPECT_EQ(c.stencilCountErrors - c.stencilCountErrorsAtEdges, 0) << what;
+      EXPECT_LE(double(c.counts.falseTotal()), 0.001 * double(c.counts.counted)) << what;
+    }
+  }
+}
 
 }  // namespace
 }  // namespace sl
