@@ -1,6 +1,7 @@
 #include "pipeline/report/classify.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "pipeline/passes.h"
@@ -115,7 +116,8 @@ std::vector<uint8_t> trueShadowBoundary(const Frame& frame, const truth::TruthFr
 
 // ---- Count edges -------------------------------------------------------------------
 
-std::vector<uint8_t> countEdges(const Frame& frame, const truth::TruthFrame& truth, const ExpectedStencil& expected) {
+std::vector<uint8_t> countEdges(const Frame& frame, const truth::TruthFrame& truth, const ExpectedStencil& expected,
+                                int radius) {
   const int width = frame.width, height = frame.height;
   const size_t pixels = size_t(width) * size_t(height);
   std::vector<int> count(pixels, 0);
@@ -126,12 +128,13 @@ std::vector<uint8_t> countEdges(const Frame& frame, const truth::TruthFrame& tru
     for (int x = 0; x < width; ++x) {
       const size_t p = size_t(y) * size_t(width) + size_t(x);
       if (!covered(frame, p)) continue;
-      for (int dy = -1; dy <= 1 && !edge[p]; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -radius; dy <= radius && !edge[p]; ++dy) {
+        for (int dx = -radius; dx <= radius; ++dx) {
           const int nx = x + dx, ny = y + dy;
           if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
           const size_t q = size_t(ny) * size_t(width) + size_t(nx);
-          if (!covered(frame, q) || count[q] != count[p]) {
+          const bool otherTriangle = frame.meshId[q] != frame.meshId[p] || frame.primitiveId[q] != frame.primitiveId[p];
+          if (!covered(frame, q) || count[q] != count[p] || (std::abs(dx) <= 1 && std::abs(dy) <= 1 && otherTriangle)) {
             edge[p] = 1;
             break;
           }
@@ -165,7 +168,8 @@ Classification classify(const Frame& frame, const truth::TruthFrame& truth, std:
       dilate(trueShadowBoundary(frame, truth, options.light), frame.width, frame.height, options.aliasingRadius);
   result.stencilChecked = bool(options.expectedStencil);
   const std::vector<uint8_t> edges =
-      options.expectedStencil ? countEdges(frame, truth, options.expectedStencil) : std::vector<uint8_t>();
+      options.expectedStencil ? countEdges(frame, truth, options.expectedStencil, options.aliasingRadius)
+                              : std::vector<uint8_t>();
   ClassCounts& counts = result.counts;
   double absSum = 0.0, squareSum = 0.0;
 

@@ -139,7 +139,7 @@ struct StencilError {
   size_t pixel = 0;       // row-major index
   int stencil = 0;        // what the technique's stencil holds
   int expected = 0;       // the truth's count (not reduced modulo 256)
-  bool atCountEdge = false;  // the true count changes within one pixel (countEdges)
+  bool atCountEdge = false;  // the true count changes nearby (countEdges)
   bool operator==(const StencilError&) const = default;
 };
 
@@ -152,9 +152,10 @@ struct Classification {
   bool stencilChecked = false;
   std::map<int, int64_t> stencilErrorHistogram;  // (stencil - expected) -> pixels, counted pixels only
   int64_t stencilCountErrors = 0;                // counted pixels where the difference is not 0
-  // Of those, the ones at a count edge: a volume face or a surface edge
-  // passes within a pixel of the centre, where the rasterizer's fill rule
-  // and Embree's ray test may decide it differently (a grazing ray).
+  // Of those, the ones at a count edge (within the aliasing radius): a
+  // volume face or a surface edge passes close to the centre, where the
+  // rasterizer's fill rule and Embree's ray test may decide it differently
+  // (a grazing ray; a face seen almost edge-on grazes several pixels).
   int64_t stencilCountErrorsAtEdges = 0;
   std::vector<StencilError> stencilErrors;  // every one, row-major
   // Counted pixels whose expected count is a nonzero multiple of 256: no
@@ -168,10 +169,14 @@ struct Classification {
 Classification classify(const Frame& frame, const truth::TruthFrame& truth, std::span<const Light> lights,
                         const ClassifyOptions& options);
 
-// 1 where one of a covered pixel's 8 neighbours has no surface or another
-// expected count: where a count may change between the pixel's centre and
-// its edge.
-std::vector<uint8_t> countEdges(const Frame& frame, const truth::TruthFrame& truth, const ExpectedStencil& expected);
+// 1 where a covered pixel has, within `radius` pixels (Chebyshev), one
+// without surface or with another expected count, or next to it one of
+// another triangle: where a volume face passes close to the pixel's centre,
+// or the surface point lies within a pixel of an edge of its triangle (its
+// shadow ray starts on the edge of a neighbouring caster, whose coplanar
+// light cap the depth test cannot tell from the surface).
+std::vector<uint8_t> countEdges(const Frame& frame, const truth::TruthFrame& truth, const ExpectedStencil& expected,
+                                int radius);
 
 // The 4-neighbour boundary mask of the truth's lit state for one light (1 on
 // both sides of every transition between covered pixels).

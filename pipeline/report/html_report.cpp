@@ -130,7 +130,8 @@ std::string cropsHtml(const DiffView& view, const ImageRgba8& errors) {
 std::string stencilSectionHtml(const Classification& c) {
   std::string html = fmt::format(
       "<h2>Stencil</h2>\n<p id=\"stencil-errors\">{} count errors: {} at a count edge (the true count changes "
-      "within one pixel: a volume face or a surface edge grazes the pixel), {} elsewhere.</p>\n",
+      "within the aliasing radius, or the pixel is next to another triangle: a volume face or a triangle's edge "
+      "grazes it), {} elsewhere.</p>\n",
       c.stencilCountErrors, c.stencilCountErrorsAtEdges, c.stencilCountErrors - c.stencilCountErrorsAtEdges);
   std::vector<StencilError> listed = c.stencilErrors;
   std::stable_sort(listed.begin(), listed.end(),

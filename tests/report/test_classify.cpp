@@ -2,6 +2,8 @@
 // hand from the masks (report_test_util.h: a 16 x 8 floor lit from above).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "pipeline/report/classify.h"
 #include "report_test_util.h"
 
@@ -179,34 +181,40 @@ TEST(Classify, StencilCountHistogram) {
   EXPECT_FALSE(expectedStencilByName("nope"));
 }
 
-// A count error next to a change of the true count (the shadow's edge
-// between columns 7 and 8, or a pixel without surface) is at a count edge;
-// one inside a region of equal counts is not.
+// A count error within the aliasing radius (2 pixels) of a change of the
+// true count (the shadow's edge between columns 7 and 8, or a pixel without
+// surface) is at a count edge; one inside a region of equal counts is not.
 TEST(Classify, StencilCountErrorsAtCountEdges) {
   Frame frame = makeFrame(kW, kH, kLeftHalf);
   const truth::TruthFrame truth = makeTruth(kW, kH, kLeftHalf);
   for (size_t p = 0; p < frame.stencil.size(); ++p) frame.stencil[p] = truth.crossingsLightFacing[p] ? 1 : 0;
-  const size_t inside = 3 * kW + 3, besideTheEdge = 3 * kW + 8, besideAHole = 6 * kW + 12;
+  const size_t inside = 3 * kW + 4, besideTheEdge = 3 * kW + 9, besideAHole = 6 * kW + 12;
   frame.stencil[inside] = 2;
   frame.stencil[besideTheEdge] = 1;
   frame.stencil[besideAHole] = 4;
   frame.position[5 * kW + 13].w = 0.0f;  // no surface at (13, 5)
+  std::fill(frame.primitiveId.begin(), frame.primitiveId.end(), 0);  // one triangle, but...
+  frame.primitiveId[1 * kW + 14] = 1;                               // ...at (14, 1)
+  frame.stencil[0 * kW + 13] = 3;  // next to another triangle: at an edge
   ClassifyOptions options;
   options.expectedStencil = expectedClosedVolumes;
   const Classification c = classify(frame, truth, downLight(), options);
-  EXPECT_EQ(c.stencilCountErrors, 3);
-  EXPECT_EQ(c.stencilCountErrorsAtEdges, 2);
-  ASSERT_EQ(c.stencilErrors.size(), 3u);
-  EXPECT_EQ(c.stencilErrors[0], (StencilError{inside, 2, 1, false}));
-  EXPECT_EQ(c.stencilErrors[1], (StencilError{besideTheEdge, 1, 0, true}));
-  EXPECT_EQ(c.stencilErrors[2], (StencilError{besideAHole, 4, 0, true}));
-  const std::vector<uint8_t> edges = countEdges(frame, truth, expectedClosedVolumes);
-  for (int y = 0; y < kH; ++y) {
-    EXPECT_EQ(edges[size_t(y * kW + 7)], 1) << y;
-    EXPECT_EQ(edges[size_t(y * kW + 8)], 1) << y;
-    EXPECT_EQ(edges[size_t(y * kW + 2)], 0) << y;
+  EXPECT_EQ(c.stencilCountErrors, 4);
+  EXPECT_EQ(c.stencilCountErrorsAtEdges, 3);
+  ASSERT_EQ(c.stencilErrors.size(), 4u);
+  EXPECT_EQ(c.stencilErrors[0], (StencilError{13, 3, 0, true}));
+  EXPECT_EQ(c.stencilErrors[1], (StencilError{inside, 2, 1, false}));
+  EXPECT_EQ(c.stencilErrors[2], (StencilError{besideTheEdge, 1, 0, true}));
+  EXPECT_EQ(c.stencilErrors[3], (StencilError{besideAHole, 4, 0, true}));
+  const std::vector<uint8_t> edges = countEdges(frame, truth, expectedClosedVolumes, 2);
+  for (int y = 0; y < 3; ++y) {  // rows 3 to 7 lie near the hole too
+    for (int x = 0; x < 12; ++x) EXPECT_EQ(edges[size_t(y * kW + x)], x >= 6 && x <= 9 ? 1 : 0) << x << "," << y;
+  }
+  for (int y = 0; y < 3; ++y) {  // around the other triangle at (14, 1), within one pixel
+    for (int x = 12; x < kW; ++x) EXPECT_EQ(edges[size_t(y * kW + x)], x >= 13 ? 1 : 0) << x << "," << y;
   }
   EXPECT_EQ(edges[5 * kW + 13], 0) << "no surface: not judged";
+  EXPECT_EQ(countEdges(frame, truth, expectedClosedVolumes, 1)[3 * kW + 9], 0) << "two columns from the edge";
 }
 
 // Counts that a nonzero multiple of 256 leaves at 0 in an 8-bit stencil:

@@ -220,6 +220,7 @@ TEST(ShadowVolumeGeometry, RefusesAnUnknownMode) {
 struct Judged {
   report::ClassCounts counts;
   int64_t stencilErrors = 0;
+  int64_t stencilErrorsAtEdges = 0;  // where the true count changes within 2 pixels
   std::map<int, int64_t> histogram;  // stencil - expected -> pixels
   Frame frame;
 };
@@ -246,6 +247,7 @@ Judged judge(const Scene& scene, const std::vector<std::string>& sets, int light
   const report::Classification c = report::classify(judged.frame, truth, request.lights, options);
   judged.counts = c.counts;
   judged.stencilErrors = c.stencilCountErrors;
+  judged.stencilErrorsAtEdges = c.stencilCountErrorsAtEdges;
   judged.histogram = c.stencilErrorHistogram;
   return judged;
 }
@@ -269,7 +271,8 @@ ShadowVolumeFill fillOf(const Scene& scene, const std::vector<std::string>& sets
 // rule on the volume's faces and the other way by Embree's watertight ray
 // test. Such pixels lie on a true shadow boundary (the aliasing tag of
 // classify), and they are few: at most 0.1 % of the judged pixels. Away
-// from a boundary no pixel may be false.
+// from a boundary no pixel may be false, and away from a count edge (a
+// change of the true count within 2 pixels) no count may be wrong.
 constexpr double kEdgePixelShare = 0.001;
 
 void expectMatchesTheTruth(const Judged& j, const std::string& what) {
@@ -277,6 +280,7 @@ void expectMatchesTheTruth(const Judged& j, const std::string& what) {
   EXPECT_EQ(j.counts.bias(), 0) << what << ": false pixels away from every shadow boundary";
   EXPECT_LE(double(j.counts.aliasing()), kEdgePixelShare * double(j.counts.counted)) << what;
   EXPECT_LE(double(j.stencilErrors), kEdgePixelShare * double(j.counts.counted)) << what;
+  EXPECT_EQ(j.stencilErrors - j.stencilErrorsAtEdges, 0) << what << ": count errors away from every count edge";
 }
 
 report::ExpectedStencil expectedFor(const char* volume) {
