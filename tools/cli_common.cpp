@@ -14,10 +14,32 @@ namespace sl::cli {
 
 void printNote(const std::string& line) { std::cerr << "shadowlab: note: " << line << "\n"; }
 
+namespace {
+
+// "builtin:NAME" names a scene made in code (pipeline/default_scene.h); the
+// prefix wins over a file of that name.
+constexpr std::string_view kBuiltinPrefix = "builtin:";
+
+bool isBuiltinScene(const std::string& scenePath) { return scenePath.starts_with(kBuiltinPrefix); }
+
+// "default, open-meshes, ...".
+std::string builtinSceneList() {
+  std::string names;
+  for (const std::string& known : builtinSceneNames()) names += (names.empty() ? "" : ", ") + known;
+  return names;
+}
+
+Scene builtinScene(std::string_view name) {
+  if (std::optional<Scene> scene = makeBuiltinScene(name)) return std::move(*scene);
+  throw UsageError("unknown built-in scene '" + std::string(name) + "' (" + builtinSceneList() + ")");
+}
+
+}  // namespace
+
 void addViewFlags(CLI::App& command, ViewFlags& flags) {
   command.add_option("scene", flags.scenePath,
-                     "glTF 2.0 scene (.gltf or .glb), or builtin:NAME (default, open-meshes, nested-volumes); "
-                     "default: the built-in default scene");
+                     "glTF 2.0 scene (.gltf or .glb), or builtin:NAME (" + builtinSceneList() +
+                         "); default: the built-in default scene");
   command.add_option("--width", flags.width, "image width in pixels")->capture_default_str();
   command.add_option("--height", flags.height, "image height in pixels")->capture_default_str();
   command.add_option("--eye", flags.eye, "camera position X,Y,Z (world units)");
@@ -89,22 +111,10 @@ Light parseLight(const std::string& text) {
   return light;
 }
 
-namespace {
-
-// "builtin:NAME" names a scene made in code (pipeline/default_scene.h); the
-// prefix wins over a file of that name.
-constexpr std::string_view kBuiltinPrefix = "builtin:";
-
-Scene builtinScene(std::string_view name) {
-  if (std::optional<Scene> scene = makeBuiltinScene(name)) return std::move(*scene);
-  std::string names;
-  for (const std::string& known : builtinSceneNames()) names += (names.empty() ? "" : ", ") + known;
-  throw UsageError("unknown built-in scene '" + std::string(name) + "' (" + names + ")");
+std::vector<std::filesystem::path> sceneInputs(const ViewFlags& flags) {
+  if (flags.scenePath.empty() || isBuiltinScene(flags.scenePath)) return {};
+  return {flags.scenePath};
 }
-
-}  // namespace
-
-bool isBuiltinScene(const std::string& scenePath) { return scenePath.starts_with(kBuiltinPrefix); }
 
 Scene loadScene(const ViewFlags& flags) {
   Scene scene = flags.scenePath.empty()              ? makeDefaultScene()

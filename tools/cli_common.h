@@ -36,8 +36,9 @@ void addViewFlags(CLI::App& command, ViewFlags& flags);
 // printSceneNotes once the command has succeeded, so that a failing command
 // prints exactly one line.
 Scene loadScene(const ViewFlags& flags);
-// Whether the scene argument is "builtin:NAME" rather than a file.
-bool isBuiltinScene(const std::string& scenePath);
+// The input files of the view: the scene file, none for a built-in scene
+// (for checkOutputPath's and checkOutputFolder's overwrite checks).
+std::vector<std::filesystem::path> sceneInputs(const ViewFlags& flags);
 void printSceneNotes(const Scene& scene);
 
 // The request a technique renders: the scene's first camera unless flags

@@ -96,8 +96,7 @@ int runRender(const RenderFlags& flags) {
   const ParameterSet parameters = technique->parse(flags.sets);
 
   // Every output is checked before anything is rendered or written.
-  std::vector<std::filesystem::path> inputs;
-  if (!flags.view.scenePath.empty()) inputs.push_back(flags.view.scenePath);
+  const std::vector<std::filesystem::path> inputs = sceneInputs(flags.view);
   const auto aovs = parseAovs(flags.aov);
   checkOutputPath(flags.out, {".png", ".exr"}, inputs, "--out");
   std::vector<std::filesystem::path> taken = inputs;

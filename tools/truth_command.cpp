@@ -120,8 +120,7 @@ int runTruth(const TruthFlags& flags) {
   }
   if (flags.areaSamples < 1 || flags.areaSamples > 65536) throw UsageError("--area-samples must be in [1, 65536]");
   if (flags.view.threads < 0) throw UsageError("--threads must be >= 0");
-  std::vector<fs::path> inputs;
-  if (!flags.view.scenePath.empty()) inputs.push_back(flags.view.scenePath);
+  const std::vector<fs::path> inputs = sceneInputs(flags.view);
   const fs::path dir = checkTruthFolder(flags.out, inputs);
 
   // The surface points: the unshadowed technique's G-buffer.

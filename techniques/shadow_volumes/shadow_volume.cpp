@@ -178,20 +178,17 @@ LightVolumes sceneVolumes(RenderContext& context, const FrameRequest& request,
     // z-pass draws the light caps too: a caster the G-buffer culls lets the
     // eye ray into its volume through its light cap (and, clamped, the
     // finite dark caps: an eye ray can leave the volume through one).
-    volumes::VolumeGeometry& target = zfail ? result.zfail : result.zpass;
+    volumes::CulledMesh culled;
     if (s.cull || s.clamp) {
       volumes::CullCounts counts;
-      const volumes::CulledMesh culled = volumes::cullAndClamp(meshes[m], extrusion, culling.options, counts);
-      volumes::appendVolume(culled.mesh, int32_t(m), extrusion, s.mode,
-                            zfail ? volumes::Caps::LightAndDark : volumes::Caps::LightAndFiniteDark, target,
-                            culled.reach);
+      culled = volumes::cullAndClamp(meshes[m], extrusion, culling.options, counts);
       fill.culledInShadow += counts.inShadow;
       fill.culledNoReceiver += counts.noReceiver;
       fill.clampedVertices += counts.clampedVertices;
-    } else {
-      volumes::appendVolume(meshes[m], int32_t(m), extrusion, s.mode,
-                            zfail ? volumes::Caps::LightAndDark : volumes::Caps::Light, target);
     }
+    volumes::appendVolume(s.cull || s.clamp ? culled.mesh : meshes[m], int32_t(m), extrusion, s.mode,
+                          zfail ? volumes::Caps::LightAndDark : volumes::Caps::LightAndFiniteDark,
+                          zfail ? result.zfail : result.zpass, culled.reach);
     ++(zfail ? result.zfailMeshes : result.zpassMeshes);
   }
   return result;

@@ -116,10 +116,11 @@ struct VolumeGeometry {
 };
 
 // Which caps to emit: the light caps (the volume triangles themselves) and
-// the dark caps (them at infinity, reversed). LightAndFiniteDark: the dark
-// caps with a vertex of finite reach only (z-pass of clamped volumes: an
-// eye ray can leave a volume through a finite dark cap).
-enum class Caps { None, Light, LightAndDark, LightAndFiniteDark };
+// the dark caps (their extrusions, reversed). LightAndFiniteDark: the dark
+// caps with a vertex of finite reach only, so the light caps alone without
+// a reach (z-pass: an eye ray can leave a clamped volume through a finite
+// dark cap, never through one at infinity).
+enum class Caps { None, LightAndDark, LightAndFiniteDark };
 
 // Appends one mesh's volume for `light` to `geometry`; meshId names the
 // mesh in capSource. `reach` (empty: every vertex at infinity) gives per
