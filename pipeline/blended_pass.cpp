@@ -12,7 +12,7 @@ constexpr int kVaryingPosition = kSurfaceVaryingPosition, kVaryingNormal = kSurf
 
 void drawBlendedSurfaces(RenderContext& context, std::span<const DrawItem> items, const glm::mat4& clipFromWorld,
                          const glm::vec3& eyeWorld, std::span<const Light> lights, const raster::Framebuffer& gbuffer,
-                         Frame& frame, const ShadingOptions& options) {
+                         Frame& frame, const ClipPlane& clipPlane, const ShadingOptions& options) {
   // Back to front, ties in submission order (stable sort: deterministic).
   std::vector<const DrawItem*> blended;
   for (const DrawItem& item : items)
@@ -37,10 +37,11 @@ void drawBlendedSurfaces(RenderContext& context, std::span<const DrawItem> items
     call.state = opaqueSurfaceState(material);
     call.state.depth.writeMask = false;
     call.state.blend = raster::BlendState::alpha();
+    enableClipPlane(clipPlane, call.state);
     call.vertexCount = uint32_t(mesh.positions.size());
     call.indices = mesh.indices;
     call.varyingCount = kSurfaceVaryingCount;
-    call.vertexShader = surfaceVertexShader(mesh, clipFromWorld);
+    call.vertexShader = surfaceVertexShader(mesh, clipFromWorld, clipPlane);
     const Texture* texture = item->baseColorTexture;
     call.fragmentShader = [&material, texture, lights, options](const raster::FragmentIn& in, raster::FragmentOut& out) {
       const float* v = in.varyings;

@@ -20,6 +20,7 @@ namespace sl {
 // Does nothing when no item is blended.
 void drawBlendedSurfaces(RenderContext& context, std::span<const DrawItem> items, const glm::mat4& clipFromWorld,
                          const glm::vec3& eyeWorld, std::span<const Light> lights, const raster::Framebuffer& gbuffer,
-                         Frame& frame, const ShadingOptions& options = {});
+                         Frame& frame, const ClipPlane& clipPlane = ClipPlane(0.0f),
+                         const ShadingOptions& options = {});
 
 }  // namespace sl

@@ -234,12 +234,45 @@ Scene makeNestedVolumesScene() {
   return scene;
 }
 
-std::vector<std::string> builtinSceneNames() { return {"default", "open-meshes", "nested-volumes"}; }
+// ---- Mirror scene ----------------------------------------------------------------
+
+Scene makeMirrorScene() {
+  Scene scene = makeDefaultScene();
+  Material mirror;
+  mirror.name = "mirror";
+  mirror.baseColorFactor = glm::vec4(0.9f, 0.9f, 0.95f, 1.0f);
+  mirror.metallicFactor = 1.0f;  // glTF's perfect mirror (metallic 1, roughness 0)
+  mirror.roughnessFactor = 0.0f;
+  const int kMirror = int(scene.materials.size());
+  scene.materials.push_back(mirror);
+  const int kPurple = int(scene.materials.size());
+  scene.materials.push_back(material("purple", {0.6f, 0.2f, 0.7f}));
+
+  // A mirror tile lying just above the ground in front of the objects, and a
+  // mirror wall behind them; each sees the other (a mirror in a mirror).
+  MeshInstance floor = namedMesh("mirror_floor", kMirror);
+  addFace(floor, {0.0f, 0.01f, 4.5f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}, 2.0f, 4.5f);
+  MeshInstance wall = namedMesh("mirror_wall", kMirror);
+  addFace(wall, {0.0f, 2.0f, -6.0f}, {0.0f, 0.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 6.0f, 2.0f);
+  // A box through the wall: only its front half may appear in the reflection.
+  MeshInstance straddling = namedMesh("box_through_wall", kPurple);
+  addBoxFaces(straddling, {5.2f, 0.75f, -6.0f}, {0.5f, 0.75f, 0.8f}, true);
+  scene.meshes.push_back(floor);
+  scene.meshes.push_back(wall);
+  scene.meshes.push_back(straddling);
+  scene.cameras = {cameraAt({1.0f, 4.0f, 13.0f}, {0.0f, 1.2f, 0.0f}, 50.0f)};
+  scene.updateBounds();
+  scene.log = {"built-in scene mirrors"};
+  return scene;
+}
+
+std::vector<std::string> builtinSceneNames() { return {"default", "open-meshes", "nested-volumes", "mirrors"}; }
 
 std::optional<Scene> makeBuiltinScene(std::string_view name) {
   if (name == "default") return makeDefaultScene();
   if (name == "open-meshes") return makeOpenMeshScene();
   if (name == "nested-volumes") return makeNestedVolumesScene();
+  if (name == "mirrors") return makeMirrorScene();
   return std::nullopt;
 }
 

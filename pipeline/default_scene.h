@@ -22,6 +22,13 @@
 //                     (a pillar under a slab), overlap (two offset slabs),
 //                     and hold the camera: its default eye stands under two
 //                     stacked canopies, inside both of their volumes.
+//
+// And one for the reflections:
+//   "mirrors"         the default scene with a mirror tile on the floor in
+//                     front of the objects and a mirror wall behind them
+//                     (glTF mirror material: metallic 1, roughness 0), which
+//                     see each other, and a box standing through the wall's
+//                     plane ("box_through_wall").
 #pragma once
 
 #include <optional>
@@ -36,8 +43,9 @@ namespace sl {
 Scene makeDefaultScene();
 Scene makeOpenMeshScene();
 Scene makeNestedVolumesScene();
+Scene makeMirrorScene();
 
-// "default", "open-meshes", "nested-volumes".
+// "default", "open-meshes", "nested-volumes", "mirrors".
 std::vector<std::string> builtinSceneNames();
 // The built-in scene of that name; nullopt for an unknown name.
 std::optional<Scene> makeBuiltinScene(std::string_view name);

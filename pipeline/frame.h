@@ -36,6 +36,18 @@ struct Frame {
   // [p * lightCount + l], -1 for none. Empty when the technique does not say.
   // The diff report uses it to tell self-shadowing acne from other false shadow.
   std::vector<int32_t> shadowCaster;
+  // What each mirror pixel reflects, for the reflection techniques: linear
+  // RGB of the reflected surface (or the sky) as the mirror sees it, w = 1 on
+  // mirror pixels and 0 elsewhere. The final color blends it with the
+  // mirror's own shading; the diff judges this plane against the truth's
+  // mirror rays. Empty for techniques without reflections.
+  std::vector<glm::vec4> reflection;
+  // The reflection techniques' mirrors (mesh ids), how many mirror-in-mirror
+  // bounces they followed, and the opacity of a mirror's own shading over
+  // its reflection: what the truth needs to trace the same reflections.
+  std::vector<int32_t> mirrorMeshes;
+  int reflectionDepth = 0;
+  float mirrorOpacity = 0.0f;
   // Which instance and triangle is visible, -1 for background (for the ground truth).
   std::vector<int32_t> meshId;
   std::vector<int32_t> primitiveId;

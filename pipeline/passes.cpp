@@ -29,16 +29,22 @@ constexpr int kVaryingPosition = kSurfaceVaryingPosition, kVaryingNormal = kSurf
 
 }  // namespace
 
-raster::VertexShader surfaceVertexShader(const MeshInstance& mesh, const glm::mat4& clipFromWorld) {
+raster::VertexShader surfaceVertexShader(const MeshInstance& mesh, const glm::mat4& clipFromWorld,
+                                         const ClipPlane& clipPlane) {
   const bool hasUv = !mesh.texcoords.empty();
-  return [&mesh, clipFromWorld, hasUv](uint32_t i, VertexOut& out) {
+  return [&mesh, clipFromWorld, clipPlane, hasUv](uint32_t i, VertexOut& out) {
     const glm::vec3& p = mesh.positions[i];
     out.clip = clipFromWorld * glm::vec4(p, 1.0f);
+    out.clipDistance[0] = glm::dot(clipPlane, glm::vec4(p, 1.0f));
     const glm::vec3& n = mesh.normals[i];
     const glm::vec2 uv = hasUv ? mesh.texcoords[i] : glm::vec2(0.0f);
     const float v[kSurfaceVaryingCount] = {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y};
     std::copy(v, v + kSurfaceVaryingCount, out.varyings.begin());
   };
+}
+
+void enableClipPlane(const ClipPlane& clipPlane, raster::RenderState& state) {
+  if (clipPlaneEnabled(clipPlane)) state.clipDistanceEnabled |= 1u;
 }
 
 DrawItem makeDrawItem(const MeshInstance& mesh, const Material& material, int32_t meshId) {
@@ -79,18 +85,26 @@ raster::FramebufferDesc gbufferDesc(int width, int height) {
 }
 
 void drawGBuffer(raster::Rasterizer& rasterizer, raster::Framebuffer& gbuffer, std::span<const DrawItem> items,
-                 const glm::mat4& clipFromWorld, const glm::vec3& eyeWorld, const StateAdjuster& adjust) {
+                 const glm::mat4& clipFromWorld, const glm::vec3& eyeWorld, const StateAdjuster& adjust,
+                 const ClipPlane& clipPlane) {
   rasterizer.clear(gbuffer, {});
+  drawSurfaces(rasterizer, gbuffer, items, clipFromWorld, eyeWorld, adjust, clipPlane);
+}
+
+void drawSurfaces(raster::Rasterizer& rasterizer, raster::Framebuffer& gbuffer, std::span<const DrawItem> items,
+                  const glm::mat4& clipFromWorld, const glm::vec3& eyeWorld, const StateAdjuster& adjust,
+                  const ClipPlane& clipPlane) {
   for (const DrawItem& item : items) {
     if (item.material->alphaMode == Material::AlphaMode::Blend) continue;
     const MeshInstance& mesh = *item.mesh;
     DrawCall call;
     call.state = opaqueSurfaceState(*item.material);
+    enableClipPlane(clipPlane, call.state);
     if (adjust) adjust(item, call.state);
     call.vertexCount = uint32_t(mesh.positions.size());
     call.indices = mesh.indices;
     call.varyingCount = kSurfaceVaryingCount;
-    call.vertexShader = surfaceVertexShader(mesh, clipFromWorld);
+    call.vertexShader = surfaceVertexShader(mesh, clipFromWorld, clipPlane);
     const Material& material = *item.material;
     const Texture* texture = item.baseColorTexture;
     const bool masked = material.alphaMode == Material::AlphaMode::Mask;

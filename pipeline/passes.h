@@ -41,9 +41,20 @@ DrawItem makeDrawItem(const MeshInstance& mesh, const Material& material, int32_
 inline constexpr int kSurfaceVaryingPosition = 0, kSurfaceVaryingNormal = 3, kSurfaceVaryingUv = 6,
                      kSurfaceVaryingCount = 8;
 
-// The vertex shader of a surface pass: clip position plus those varyings.
+// A user clip plane in world space (a, b, c, d): geometry is kept where
+// a x + b y + c z + d >= 0 (gl_ClipDistance[0], GL 4.5 §13.5). All zero:
+// no clipping. A planar reflection keeps what lies in front of its mirror.
+using ClipPlane = glm::vec4;
+inline bool clipPlaneEnabled(const ClipPlane& plane) { return plane != ClipPlane(0.0f); }
+
+// The vertex shader of a surface pass: clip position plus those varyings,
+// and the clip distance to `clipPlane` when it is enabled (the draw's state
+// must then enable clip distance 0: see enableClipPlane).
 // The mesh must outlive the draw.
-raster::VertexShader surfaceVertexShader(const MeshInstance& mesh, const glm::mat4& clipFromWorld);
+raster::VertexShader surfaceVertexShader(const MeshInstance& mesh, const glm::mat4& clipFromWorld,
+                                         const ClipPlane& clipPlane = ClipPlane(0.0f));
+// Enables GL_CLIP_DISTANCE0 in `state` when the plane is enabled.
+void enableClipPlane(const ClipPlane& clipPlane, raster::RenderState& state);
 
 // GL state for an opaque surface of this material: depth test LESS with
 // writes, back faces culled unless the material is double-sided (glTF 2.0
@@ -70,8 +81,15 @@ using StateAdjuster = std::function<void(const DrawItem& item, raster::RenderSta
 // cutoff (glTF 2.0 §3.9.4); blended materials are left out: they are not the
 // surface a technique shades, and are drawn over the result by
 // drawBlendedSurfaces (pipeline/blended_pass.h).
+// With an enabled clipPlane, only what lies on its positive side is drawn.
+// drawSurfaces draws the same into the G-buffer without clearing it first
+// (a planar reflection's passes, masked by the stencil).
+void drawSurfaces(raster::Rasterizer& rasterizer, raster::Framebuffer& gbuffer, std::span<const DrawItem> items,
+                  const glm::mat4& clipFromWorld, const glm::vec3& eyeWorld, const StateAdjuster& adjust = {},
+                  const ClipPlane& clipPlane = ClipPlane(0.0f));
 void drawGBuffer(raster::Rasterizer& rasterizer, raster::Framebuffer& gbuffer, std::span<const DrawItem> items,
-                 const glm::mat4& clipFromWorld, const glm::vec3& eyeWorld, const StateAdjuster& adjust = {});
+                 const glm::mat4& clipFromWorld, const glm::vec3& eyeWorld, const StateAdjuster& adjust = {},
+                 const ClipPlane& clipPlane = ClipPlane(0.0f));
 
 // Depth-only pass: every item's triangles, positions only, in the given state
 // (culling follows each material unless the state's cull is already enabled).

@@ -6,7 +6,6 @@
 #include <limits>
 #include <string>
 
-#include "pipeline/blended_pass.h"
 #include "pipeline/errors.h"
 #include "techniques/shadow_map.h"
 #include "techniques/unshadowed.h"

@@ -9,7 +9,6 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "pipeline/blended_pass.h"
 #include "pipeline/errors.h"
 #include "techniques/unshadowed.h"
 
@@ -380,8 +379,7 @@ void renderShadowedFrame(RenderContext& context, const FrameRequest& request, st
     });
   }
   shadeLambert(rasterizer, gbuffer, request.lights, frame);
-  drawBlendedSurfaces(context, items, cameraClipFromWorld(request), request.camera.eye, request.lights, gbuffer,
-                      frame);
+  drawCameraBlendedSurfaces(context, request, items, gbuffer, frame);
 }
 
 ReceiverTest lightDepthMapTest(RenderContext& context, std::span<const DrawItem> items, const Scene& scene,

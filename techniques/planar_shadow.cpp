@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "pipeline/errors.h"
-#include "pipeline/blended_pass.h"
 #include "pipeline/passes.h"
 #include "techniques/unshadowed.h"
 
@@ -156,7 +155,8 @@ void PlanarShadowTechnique::render(RenderContext& context, const FrameRequest& r
                 state.stencil.front.ref = item.meshId == receiver.meshId ? kReceiverMark : 0;
                 state.stencil.front.depthPass = StencilOp::Replace;
                 state.stencil.back = state.stencil.front;
-              });
+              },
+              request.clipPlane);
   frameFromGBuffer(rasterizer, gbuffer, int(request.lights.size()), frame);
 
   // Pass 2, per light: projected occluders into the stencil.
@@ -216,7 +216,7 @@ void PlanarShadowTechnique::render(RenderContext& context, const FrameRequest& r
   }
   if (size_t(request.stencilLight) >= lightCount) frame.stencil = stencil;
   shadeLambert(rasterizer, gbuffer, request.lights, frame);
-  drawBlendedSurfaces(context, items, clipFromWorld, request.camera.eye, request.lights, gbuffer, frame);
+  drawCameraBlendedSurfaces(context, request, items, gbuffer, frame);
 }
 
 }  // namespace sl

@@ -1,6 +1,5 @@
 #include "techniques/raytraced_shadow.h"
 
-#include "pipeline/blended_pass.h"
 #include "pipeline/passes.h"
 #include "pipeline/truth/ground_truth.h"
 #include "techniques/unshadowed.h"
@@ -32,8 +31,7 @@ void RaytracedShadowTechnique::render(RenderContext& context, const FrameRequest
 
   // Pass 3: shading.
   shadeLambert(rasterizer, gbuffer, request.lights, frame);
-  drawBlendedSurfaces(context, items, cameraClipFromWorld(request), request.camera.eye, request.lights, gbuffer,
-                      frame);
+  drawCameraBlendedSurfaces(context, request, items, gbuffer, frame);
 }
 
 }  // namespace sl

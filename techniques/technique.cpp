@@ -11,6 +11,7 @@
 #include "techniques/pcf.h"
 #include "techniques/planar_shadow.h"
 #include "techniques/raytraced_shadow.h"
+#include "techniques/reflections/planar_reflection.h"
 #include "techniques/second_depth_shadow_map.h"
 #include "techniques/shadow_map.h"
 #include "techniques/shadow_volumes/shadow_volume.h"
@@ -75,6 +76,7 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<CascadedShadowMapTechnique>());
     all.push_back(std::make_unique<ShadowVolumeTechnique>());
     all.push_back(std::make_unique<RaytracedShadowTechnique>());
+    all.push_back(std::make_unique<PlanarReflectionTechnique>());
     return all;
   }();
   return registry;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "pipeline/frame.h"
+#include "pipeline/passes.h"
 #include "pipeline/render_context.h"
 #include "pipeline/scene.h"
 #include "raster/rasterizer.h"
@@ -59,6 +60,10 @@ struct FrameRequest {
   // The light whose final stencil Frame::stencil keeps (the one the truth
   // counts crossings for and the diff judges).
   int stencilLight = 0;
+  // A user clip plane for the camera's passes (pipeline/passes.h): only what
+  // lies on its positive side is seen. A planar reflection renders its
+  // reflected camera with the mirror's plane here. All zero: none.
+  ClipPlane clipPlane{0.0f};
 };
 
 class Technique {
@@ -67,6 +72,9 @@ class Technique {
   virtual std::string_view name() const = 0;
   virtual std::string_view summary() const = 0;
   virtual std::vector<TechniqueParameter> parameters() const { return {}; }
+  // True for the reflection techniques (they fill Frame::reflection); the
+  // others are shadow techniques a reflection can take its shadows from.
+  virtual bool drawsReflections() const { return false; }
   // The declared defaults overridden by "KEY=VALUE" assignments.
   ParameterSet parse(const std::vector<std::string>& assignments = {}) const {
     return ParameterSet(assignments, parameters(), name());

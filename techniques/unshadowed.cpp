@@ -13,9 +13,16 @@ glm::mat4 cameraClipFromWorld(const FrameRequest& request) {
 raster::Framebuffer& drawCameraGBuffer(RenderContext& context, const FrameRequest& request,
                                        std::span<const DrawItem> items, Frame& frame) {
   raster::Framebuffer& gbuffer = context.framebuffers.get("gbuffer", gbufferDesc(request.width, request.height));
-  drawGBuffer(context.rasterizer, gbuffer, items, cameraClipFromWorld(request), request.camera.eye);
+  drawGBuffer(context.rasterizer, gbuffer, items, cameraClipFromWorld(request), request.camera.eye, {},
+              request.clipPlane);
   frameFromGBuffer(context.rasterizer, gbuffer, int(request.lights.size()), frame);
   return gbuffer;
+}
+
+void drawCameraBlendedSurfaces(RenderContext& context, const FrameRequest& request, std::span<const DrawItem> items,
+                               const raster::Framebuffer& gbuffer, Frame& frame) {
+  drawBlendedSurfaces(context, items, cameraClipFromWorld(request), request.camera.eye, request.lights, gbuffer, frame,
+                      request.clipPlane);
 }
 
 void UnshadowedTechnique::render(RenderContext& context, const FrameRequest& request, const ParameterSet&,
@@ -25,8 +32,7 @@ void UnshadowedTechnique::render(RenderContext& context, const FrameRequest& req
   raster::Framebuffer& gbuffer = drawCameraGBuffer(context, request, items, frame);
   // Pass 2: shading, every light visible.
   shadeLambert(context.rasterizer, gbuffer, request.lights, frame);
-  drawBlendedSurfaces(context, items, cameraClipFromWorld(request), request.camera.eye, request.lights, gbuffer,
-                      frame);
+  drawCameraBlendedSurfaces(context, request, items, gbuffer, frame);
 }
 
 }  // namespace sl

@@ -29,5 +29,9 @@ glm::mat4 cameraClipFromWorld(const FrameRequest& request);
 // light visible, no casters). Returns the G-buffer for the shading passes.
 raster::Framebuffer& drawCameraGBuffer(RenderContext& context, const FrameRequest& request,
                                        std::span<const DrawItem> items, Frame& frame);
+// The blended surfaces over a deferred technique's shaded frame, seen from
+// the request's camera through its clip plane (pipeline/blended_pass.h).
+void drawCameraBlendedSurfaces(RenderContext& context, const FrameRequest& request, std::span<const DrawItem> items,
+                               const raster::Framebuffer& gbuffer, Frame& frame);
 
 }  // namespace sl

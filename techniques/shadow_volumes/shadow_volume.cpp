@@ -6,7 +6,6 @@
 #include <optional>
 #include <string>
 
-#include "pipeline/blended_pass.h"
 #include "pipeline/errors.h"
 #include "pipeline/passes.h"
 #include "techniques/shadow_volumes/volume_culling.h"
@@ -388,8 +387,7 @@ ShadowVolumeFill renderShadowVolumes(RenderContext& context, const FrameRequest&
     if (int(l) == request.stencilLight) frame.stencil = stencil;
   }
   shadeLambert(context.rasterizer, gbuffer, request.lights, frame);
-  drawBlendedSurfaces(context, items, cameraClipFromWorld(request), request.camera.eye, request.lights, gbuffer,
-                      frame);
+  drawCameraBlendedSurfaces(context, request, items, gbuffer, frame);
   return fill;
 }
 
