@@ -1,5 +1,6 @@
 #include "tools/diff_common.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include "pipeline/passes.h"
 #include "pipeline/report/report_images.h"
 #include "raster/conventions.h"
+#include "techniques/reflections/mirrors.h"
 #include "techniques/unshadowed.h"
 
 namespace sl::cli {
@@ -44,6 +46,9 @@ void addJudgingFlags(CLI::App& command, JudgeFlags& flags) {
                      "check the stencil against the count a correct technique holds: none, closed (silhouette "
                      "volumes), triangles (one volume per triangle), signed (front +1, back -1)")
       ->capture_default_str();
+  command.add_option("--reflection-threshold", flags.reflectionThreshold,
+                     "a mirror pixel whose reflection is off by more than this in some channel (linear) is wrong")
+      ->capture_default_str();
 }
 
 // ---- Session ---------------------------------------------------------------------
@@ -66,6 +71,8 @@ DiffSession::DiffSession(const JudgeFlags& flags,
   if (flags.view.threads < 0) throw UsageError("--threads must be >= 0");
   if (!(flags.lightRadius >= 0.0f) || !std::isfinite(flags.lightRadius)) throw UsageError("--light-radius must be >= 0");
   if (flags.areaSamples < 1 || flags.areaSamples > 4096) throw UsageError("--area-samples must be in [1, 4096]");
+  if (!(flags.reflectionThreshold > 0.0 && flags.reflectionThreshold <= 1.0))
+    throw UsageError("--reflection-threshold must be in (0, 1]");
   lightRadius_ = flags.lightRadius;
 
   // Step 2: the scene and the view.
@@ -99,8 +106,12 @@ report::DiffView DiffSession::run(const Technique& technique, const std::vector<
   technique.render(context_, request_, parameters, frame);
 
   // Step 2: the truth, for the very surfaces the frame holds; kept while they stay.
+  const bool reflections = !frame.reflection.empty();
+  const std::vector<int32_t> mirrors = reflections ? frame.mirrorMeshes : std::vector<int32_t>{};
+  const std::array<float, 2> mirrorTracing{float(frame.reflectionDepth), frame.mirrorOpacity};
   truthReused_ = truth_ && frame.position == truthPositions_ && frame.primitiveId == truthPrimitives_ &&
-                 truthLightRadius_ == lightRadius_;
+                 truthLightRadius_ == lightRadius_ && truthReflections_ == reflections && truthMirrors_ == mirrors &&
+                 truthMirrorTracing_ == mirrorTracing;
   if (!truthReused_) {
     truth::TruthOptions options;
     options.threads = flags_.view.threads;
@@ -108,7 +119,15 @@ report::DiffView DiffSession::run(const Technique& technique, const std::vector<
     options.crossingsLight = flags_.judgeLight;
     options.lightRadius = lightRadius_;
     options.areaSamples = flags_.areaSamples;
+    // The reflection techniques' mirrors, traced as deep as they go.
+    options.reflections = reflections;
+    options.mirrorMeshes = mirrors;
+    options.reflectionBounces = std::max(1, frame.reflectionDepth);
+    options.mirrorOpacity = frame.mirrorOpacity;
     truthLightRadius_ = lightRadius_;
+    truthReflections_ = reflections;
+    truthMirrors_ = mirrors;
+    truthMirrorTracing_ = mirrorTracing;
     truth_ = groundTruth_->compute(frame, request_.camera, lights, options);
     truthPositions_ = frame.position;
     truthPrimitives_ = frame.primitiveId;
@@ -135,6 +154,12 @@ report::DiffView DiffSession::run(const Technique& technique, const std::vector<
   report::setFigures(m, view.classification);
   m.stencilFill = report::stencilFillOf(frame.stencilFill);
   view.stencilFill = frame.stencilFill;
+  m.reflection = report::reflectionErrorOf(frame, *truth_, flags_.reflectionThreshold);
+  if (m.reflection) {
+    view.reflection = report::reflectionImage(frame.reflection, frame.width, frame.height);
+    view.truthReflection = report::reflectionImage(truth_->reflectionColor, frame.width, frame.height);
+    view.reflectionError = report::reflectionErrorPerPixel(frame, *truth_);
+  }
 
   // Step 4: the pictures. The truth image is the technique's own G-buffer
   // shaded with the truth's visibility, so the two differ in shadows alone.
@@ -160,6 +185,11 @@ report::DiffView DiffSession::run(const Technique& technique, const std::vector<
       truthFrame.color[p] = glm::vec4(glm::vec3(0.8f * irradiance), 1.0f);
     }
   }
+  if (m.reflection) {
+    // The truth's mirrors show the truth's reflections, drawn the same way.
+    truthFrame.reflection = truth_->reflectionColor;
+    composeMirrorPixels(context_.rasterizer, frame.mirrorOpacity, truthFrame);
+  }
   view.truth = srgbImage(truthFrame.color, frame.width, frame.height);
   return view;
 }
@@ -172,6 +202,12 @@ void writeDiffReport(const fs::path& folder, const report::DiffView& view) {
   writePng(folder / "truth.png", view.truth);
   writePng(folder / "errors.png", report::errorMap(view.classification, view.technique));
   if (!view.stencilFill.empty()) writePng(folder / "fill.png", report::fillHeatMap(view.stencilFill, view.technique));
+  if (view.metrics.reflection) {
+    writePng(folder / "reflection.png", view.reflection);
+    writePng(folder / "truth_reflection.png", view.truthReflection);
+    writePng(folder / "reflection_errors.png",
+             report::reflectionErrorMap(view.reflectionError, view.metrics.reflection->threshold, view.technique));
+  }
   writeTextFile(folder / "metrics.json", toJson(view.metrics).dump(2) + "\n");
   // The page last: once it is there, everything it describes is too.
   writeTextFile(folder / "index.html", report::diffPage(view));

@@ -3,6 +3,7 @@
 // compute or reuse the truth, classify, describe).
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 
 #include "pipeline/render_context.h"
 #include "pipeline/report/html_report.h"
+#include "pipeline/report/reflection_error.h"
 #include "pipeline/truth/ground_truth.h"
 #include "tools/cli_common.h"
 
@@ -31,6 +33,7 @@ struct JudgeFlags {
   // hard shadows; larger values judge a technique against soft ones.
   float lightRadius = 0.0f;
   int areaSamples = 16;
+  double reflectionThreshold = report::kDefaultReflectionThreshold;
 };
 
 // The one sweep key that is not a technique parameter: the truth's area-light
@@ -80,6 +83,9 @@ class DiffSession {
   std::vector<glm::vec4> truthPositions_;
   std::vector<int32_t> truthPrimitives_;
   float lightRadius_ = 0.0f, truthLightRadius_ = 0.0f;
+  bool truthReflections_ = false;
+  std::vector<int32_t> truthMirrors_;
+  std::array<float, 2> truthMirrorTracing_{};  // bounces, opacity
   bool truthReused_ = false;
 };
 

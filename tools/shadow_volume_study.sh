@@ -23,6 +23,8 @@ shared=${SHADOWLAB_SHARED:-../shared}
 width=${STUDY_WIDTH:-640}
 height=${STUDY_HEIGHT:-360}
 [[ -x $shadowlab ]] || { echo "shadow_volume_study: $shadowlab is not built" >&2; exit 2; }
+# shellcheck source=tools/study_common.sh
+source tools/study_common.sh
 
 # The scenes: the view and the judged light (whose stencil is checked).
 zdm2="$shared/scenes/sauerbraten_zdm2/zdm2.glb"
@@ -78,11 +80,6 @@ if has_parameter cull && has_parameter clamp; then
   done
 fi
 
-# One figure of a metrics.json (pretty-printed, one member per line).
-figure() {  # file key
-  grep -o "\"$2\": [0-9.eE+-]*" "$1" | head -1 | grep -o '[0-9.eE+-]*$'
-}
-
 links=()
 summary="$out/summary.txt"
 printf 'shadow-volume study, %s x %s\n' "$width" "$height" >"$summary"
@@ -101,24 +98,16 @@ for scene in "${scenes[@]}"; do
       --fail-percent 100 --report "$out/$report" >/dev/null 2>"$out/.stderr" \
       || { cat "$out/.stderr" >&2; exit 1; }
     metrics="$out/$report/metrics.json"
-    errors=$(figure "$metrics" count_errors)
-    at_edges=$(figure "$metrics" count_errors_at_edges)
+    errors=$(study_figure "$metrics" count_errors)
+    at_edges=$(study_figure "$metrics" count_errors_at_edges)
     [[ $count == none ]] && errors="-" && at_edges="-"
-    printf '%-30s %8s %9.3f %12s %9s %12.2f\n' "$label" "$(figure "$metrics" counted)" \
-      "$(figure "$metrics" false_percent)" "$errors" "$at_edges" "$(figure "$metrics" per_pixel)" >>"$summary"
+    printf '%-30s %8s %9.3f %12s %9s %12.2f\n' "$label" "$(study_figure "$metrics" counted)" \
+      "$(study_figure "$metrics" false_percent)" "$errors" "$at_edges" "$(study_figure "$metrics" per_pixel)" >>"$summary"
     links+=("$report|$scene: $settings")
   done
 done
 rm -f "$out/.stderr"
 
-# The index, written last.
-{
-  printf '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n<title>shadow-volume study</title>\n'
-  printf '</head>\n<body>\n<h1>shadow-volume study (%s x %s)</h1>\n<h2>Summary</h2>\n<pre>\n' "$width" "$height"
-  sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g' "$summary"
-  printf '</pre>\n<h2>Reports</h2>\n<ul>\n'
-  for link in "${links[@]}"; do printf '<li><a href="%s/index.html">%s</a></li>\n' "${link%%|*}" "${link#*|}"; done
-  printf '</ul>\n</body>\n</html>\n'
-} >"$out/index.html"
+study_index "$out" "shadow-volume study ($width x $height)" "$summary" "${links[@]}"
 cat "$summary"
 echo "open $out/index.html"

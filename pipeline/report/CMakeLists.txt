@@ -8,6 +8,7 @@ add_library(shadowlab_report STATIC
   report_images.cpp
   sweep.cpp
   html_report.cpp
+  reflection_error.cpp
 )
 target_include_directories(shadowlab_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadowlab_report

@@ -192,6 +192,18 @@ std::string diffSection(const DiffView& view) {
                    legend(fillLegend()));
     html += "</div>\n";
   }
+  if (m.reflection && view.reflectionError.size() == view.technique.rgba.size() / 4) {
+    const ReflectionError& r = *m.reflection;
+    html += "<h2>Reflections</h2>\n<div class=\"grid\">\n";
+    html += figure(view.reflection, "what the mirror pixels reflect: technique");
+    html += figure(view.truthReflection, "what they reflect: Embree's mirror rays, shaded the same way");
+    html += figure(reflectionErrorMap(view.reflectionError, r.threshold, view.technique),
+                   fmt::format("largest channel error per mirror pixel: RMS {:.5f}, MAE {:.5f}, {:.3f} % of {} "
+                               "mirror pixels off by more than {:g}",
+                               r.rms, r.mae, r.overPercent(), r.mirrorPixels, r.threshold),
+                   legend(reflectionLegend()));
+    html += "</div>\n";
+  }
   html += "<h2>Worst regions</h2>\n" + cropsHtml(view, errors);
   html += "<h2>Metrics</h2>\n" + metricsTableHtml(m);
   if (view.classification.stencilChecked) html += stencilSectionHtml(view.classification);

@@ -21,6 +21,11 @@ struct DiffView {
   ImageRgba8 technique, truth;  // the technique's frame; the same G-buffer shaded with the truth's visibility
   Classification classification;
   std::vector<uint32_t> stencilFill;  // Frame::stencilFill; empty without stencil passes
+  // Reflection techniques: what the mirror pixels reflect in the technique
+  // and in the truth, and the error per pixel (reflection_error.h); empty
+  // otherwise.
+  ImageRgba8 reflection, truthReflection;
+  std::vector<float> reflectionError;
 };
 
 // The body of a diff: images, error maps with legends, the worst tiles

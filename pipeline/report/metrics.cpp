@@ -51,6 +51,9 @@ std::vector<ComparisonFigure> comparisonFigures(const DiffMetrics& metrics) {
       {"visibility MAE", "visibility_mae", metrics.visibilityMae, 5},
       {"stencil fill per pixel", "stencil_fill_per_pixel", metrics.stencilFill ? metrics.stencilFill->perPixel : 0.0,
        3},
+      {"reflection RMS", "reflection_rms", metrics.reflection ? metrics.reflection->rms : 0.0, 5},
+      {"mirror pixels over threshold %", "reflection_over_threshold_percent",
+       metrics.reflection ? metrics.reflection->overPercent() : 0.0, 3},
   };
 }
 
@@ -180,6 +183,15 @@ Json toJson(const DiffMetrics& m) {
   } else {
     stencil["fill"] = nullptr;
   }
+  if (m.reflection) {
+    const ReflectionError& r = *m.reflection;
+    j["reflection"] = {{"mirror_pixels", r.mirrorPixels}, {"rms", r.rms},
+                       {"mae", r.mae},                    {"max", r.maxError},
+                       {"threshold", r.threshold},        {"over_threshold", r.overThreshold},
+                       {"over_threshold_percent", r.overPercent()}};
+  } else {
+    j["reflection"] = nullptr;
+  }
   j["truth_rays"] = m.truthRays;
   Json& verdict = j["verdict"];
   verdict["fail_percent"] = number(m.failPercent);
@@ -230,6 +242,12 @@ DiffMetrics metricsFromJson(const Json& j) {
   if (const Json& fill = stencil.at("fill"); !fill.is_null()) {
     m.stencilFill = StencilFill{fill.at("fragments").get<int64_t>(), fill.at("per_pixel").get<double>(),
                                 fill.at("max_per_pixel").get<uint32_t>()};
+  }
+  if (const auto it = j.find("reflection"); it != j.end() && !it->is_null()) {
+    const Json& r = *it;
+    m.reflection = ReflectionError{r.at("mirror_pixels").get<int64_t>(), r.at("rms").get<double>(),
+                                   r.at("mae").get<double>(),           r.at("max").get<double>(),
+                                   r.at("threshold").get<double>(),     r.at("over_threshold").get<int64_t>()};
   }
   m.truthRays = j.at("truth_rays").get<uint64_t>();
   const Json& verdict = j.at("verdict");
@@ -287,6 +305,14 @@ std::vector<std::pair<std::string, std::string>> metricsTable(const DiffMetrics&
     rows.emplace_back("stencil fill: fragments (every light)", std::to_string(m.stencilFill->fragments));
     rows.emplace_back("stencil fill per pixel: mean / max",
                       fmt::format("{:.3f} / {}", m.stencilFill->perPixel, m.stencilFill->maxPerPixel));
+  }
+  if (m.reflection) {
+    const ReflectionError& r = *m.reflection;
+    rows.emplace_back("mirror pixels judged", std::to_string(r.mirrorPixels));
+    rows.emplace_back("reflection color error: RMS / MAE / max (linear)",
+                      fmt::format("{:.5f} / {:.5f} / {:.5f}", r.rms, r.mae, r.maxError));
+    rows.emplace_back(fmt::format("mirror pixels off by more than {:g}", r.threshold),
+                      fmt::format("{} ({:.3f} %)", r.overThreshold, r.overPercent()));
   }
   rows.emplace_back("aliasing radius / contact distance",
                     fmt::format("{} px / {:g} world units", m.aliasingRadius, m.contactDistance));

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/report/classify.h"
+#include "pipeline/report/reflection_error.h"
 #include "pipeline/scene.h"
 
 namespace sl::report {
@@ -57,6 +58,7 @@ struct DiffMetrics {
   int64_t stencilCountErrorsAtEdges = 0;  // of stencilCountErrors, at a count edge (classify.h)
   int64_t stencilWrappedToZero = 0;  // true count a nonzero multiple of 256 (classify.h)
   std::optional<StencilFill> stencilFill;  // techniques with stencil passes
+  std::optional<ReflectionError> reflection;  // reflection techniques (reflection_error.h)
   uint64_t truthRays = 0;
 
   // The verdict (exit status 1 when not passed).

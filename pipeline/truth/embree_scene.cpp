@@ -243,6 +243,8 @@ RayHit EmbreeScene::closest(const glm::vec3& org, const glm::vec3& dir, float tn
   hit.mesh = int32_t(rayhit.hit.geomID);
   hit.primitive = int32_t(rayhit.hit.primID);
   hit.frontFacesRay = glm::dot(faceNormal(hit.mesh, hit.primitive), dir) < 0.0f;
+  hit.u = rayhit.hit.u;
+  hit.v = rayhit.hit.v;
   return hit;
 }
 

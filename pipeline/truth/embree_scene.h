@@ -49,6 +49,7 @@ struct RayHit {
   float t = 0.0f;  // along the ray's (unnormalised) direction
   int32_t mesh = -1, primitive = -1;
   bool frontFacesRay = false;  // the ray sees the triangle's CCW front face
+  float u = 0.0f, v = 0.0f;    // barycentric weights of the triangle's 2nd and 3rd vertex
 };
 
 class EmbreeScene {

@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "pipeline/errors.h"
+#include "pipeline/passes.h"
 #include "pipeline/truth/embree_scene.h"
 #include "pipeline/truth/sampling.h"
 #include "raster/worker_pool.h"
@@ -113,6 +114,10 @@ void checkOptions(const TruthOptions& options) {
     throw InputError("ground truth: ambient-occlusion samples must be in [0, 65536]");
   if (!(options.aoDistance > 0.0f)) throw InputError("ground truth: the ambient-occlusion distance must be > 0");
   if (options.threads < 0) throw InputError("ground truth: threads must be >= 0");
+  if (options.reflectionBounces < 1 || options.reflectionBounces > 16)
+    throw InputError("ground truth: reflection bounces must be in [1, 16]");
+  if (!(options.mirrorOpacity >= 0.0f && options.mirrorOpacity <= 1.0f))
+    throw InputError("ground truth: the mirror opacity must be in [0, 1]");
 }
 
 uint16_t saturate16(size_t n) { return uint16_t(std::min<size_t>(n, 0xffff)); }
@@ -120,9 +125,64 @@ uint16_t saturate16(size_t n) { return uint16_t(std::min<size_t>(n, 0xffff)); }
 }  // namespace
 
 struct GroundTruth::Impl {
-  explicit Impl(const Scene& scene) : embree(scene) {}
+  explicit Impl(const Scene& scene) : scene(scene), embree(scene) {}
+  const Scene& scene;
   EmbreeScene embree;
 };
+
+namespace {
+
+// What a camera-semantics ray from `org` along `dir` sees, shaded as the
+// G-buffer and shadeLambert shade a surface: base color (and texture at the
+// interpolated TEXCOORD_0) times the Lambert irradiance of the interpolated
+// shading normal (reversed on a back face) with hard shadow rays. A mirror
+// hit with bounces left shows its own reflection under its shading.
+glm::vec3 mirrorRadiance(const Scene& scene, const EmbreeScene& embree, std::span<const Light> lights,
+                         const TruthOptions& options, glm::vec3 org, glm::vec3 dir, RayOrigin origin, int bounces,
+                         uint64_t& rays) {
+  const ShadingOptions shading;
+  const RayHit hit = embree.closest(org, dir, 0.0f, kInfinity, RaySemantics::Camera, origin);
+  ++rays;
+  if (hit.mesh < 0) return glm::vec3(shading.background);
+  const MeshInstance& mesh = scene.meshes[size_t(hit.mesh)];
+  const Material& material = scene.materialOf(mesh);
+  const uint32_t* corner = &mesh.indices[3 * size_t(hit.primitive)];
+  const float w0 = 1.0f - hit.u - hit.v;
+  const glm::vec3 q = org + hit.t * dir;
+  glm::vec4 albedo = material.baseColorFactor;
+  const int texture = material.baseColorTexture;
+  if (texture >= 0 && size_t(texture) < scene.textures.size() && !mesh.texcoords.empty()) {
+    const glm::vec2 uv = w0 * mesh.texcoords[corner[0]] + hit.u * mesh.texcoords[corner[1]] +
+                         hit.v * mesh.texcoords[corner[2]];
+    albedo *= scene.textures[size_t(texture)].sample(uv);
+  }
+  glm::vec3 normal = w0 * mesh.normals[corner[0]] + hit.u * mesh.normals[corner[1]] + hit.v * mesh.normals[corner[2]];
+  const float length = glm::length(normal);
+  glm::vec3 face = embree.faceNormal(hit.mesh, hit.primitive);
+  face = glm::length(face) > 0.0f ? glm::normalize(face) : glm::vec3(0, 1, 0);
+  if (glm::dot(face, dir) > 0.0f) face = -face;
+  normal = length > 0.0f ? normal / length : face;
+  if (!hit.frontFacesRay) normal = -normal;
+  const RayOrigin at{hit.mesh, hit.primitive};
+  std::vector<float> visibility(lights.size(), 1.0f);
+  for (size_t l = 0; l < lights.size(); ++l) {
+    const LightRay ray = centreRay(lights[l], q);
+    if (!ray.valid) continue;
+    ++rays;
+    if (embree.occluded(q, ray.dir, ray.tfar, at)) visibility[l] = 0.0f;
+  }
+  glm::vec3 color = glm::vec3(albedo) * lambertIrradiance(lights, q, normal, visibility.data(), shading.ambient);
+  const bool mirror = std::find(options.mirrorMeshes.begin(), options.mirrorMeshes.end(), hit.mesh) !=
+                      options.mirrorMeshes.end();
+  if (mirror && bounces > 1) {
+    const glm::vec3 next = dir - 2.0f * glm::dot(dir, face) * face;
+    const glm::vec3 seen = mirrorRadiance(scene, embree, lights, options, q, next, at, bounces - 1, rays);
+    color = (1.0f - options.mirrorOpacity) * seen + options.mirrorOpacity * color;
+  }
+  return color;
+}
+
+}  // namespace
 
 GroundTruth::GroundTruth(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 GroundTruth::~GroundTruth() = default;
@@ -153,7 +213,10 @@ TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::s
   const size_t pixels = size_t(width) * size_t(height);
 
   TruthFrame truth = TruthFrame::allLit(width, height, lightCount);
-  if (options.reflections) truth.reflectionHit.assign(pixels, glm::vec4(0.0f, 0.0f, 0.0f, -1.0f));
+  if (options.reflections) {
+    truth.reflectionHit.assign(pixels, glm::vec4(0.0f, 0.0f, 0.0f, -1.0f));
+    truth.reflectionColor.assign(pixels, glm::vec4(0.0f));
+  }
   if (options.aoSamples > 0) truth.ambientAccess.assign(pixels, 1.0f);
   std::vector<uint64_t> raysPerRow(size_t(height), 0);
 
@@ -235,12 +298,18 @@ TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::s
     normal /= normalLength;
 
     // Mirror ray: the first surface a camera ray would see after reflection.
-    if (options.reflections) {
+    const bool isMirror = options.mirrorMeshes.empty() ||
+                          std::find(options.mirrorMeshes.begin(), options.mirrorMeshes.end(), meshId) !=
+                              options.mirrorMeshes.end();
+    if (options.reflections && isMirror) {
       const glm::vec3 view = glm::normalize(pWorld - camera.eye);
       const glm::vec3 mirror = view - 2.0f * glm::dot(view, normal) * normal;
       const RayHit hit = embree.closest(pWorld, mirror, 0.0f, kInfinity, RaySemantics::Camera, origin);
       ++rays;
       if (hit.mesh >= 0) truth.reflectionHit[p] = glm::vec4(pWorld + hit.t * mirror, float(hit.mesh));
+      const glm::vec3 color = mirrorRadiance(impl_->scene, embree, lights, options, pWorld, mirror, origin,
+                                             options.reflectionBounces, rays);
+      truth.reflectionColor[p] = glm::vec4(color, 1.0f);
     }
 
     // Ambient occlusion: cosine-weighted rays, unoccluded within aoDistance.

@@ -57,7 +57,15 @@ struct TruthOptions {
   uint32_t seed = 1;          // for every random choice: same seed, same bytes
   bool crossings = true;      // count shadow-volume crossings for crossingsLight
   int crossingsLight = 0;     // the light whose crossings are counted (none if out of range)
-  bool reflections = false;   // trace the mirror ray of every covered pixel
+  bool reflections = false;   // trace the mirror ray of every covered mirror pixel
+  // The mirrors (mesh ids; empty: every covered pixel is a mirror), how many
+  // mirrors deep a mirror ray goes (a mirror hit with bounces left shows
+  // the next bounce under its own shading), and the opacity of a mirror's
+  // own shading over what it reflects, as the reflection techniques draw it
+  // (techniques/reflections/mirrors.h).
+  std::vector<int32_t> mirrorMeshes;
+  int reflectionBounces = 1;
+  float mirrorOpacity = 0.0f;
   int aoSamples = 0;          // ambient-occlusion rays per pixel, 0 = off
   float aoDistance = 1.0f;    // world units
   int threads = 0;            // 0: one per core (raster::WorkerPool)
@@ -89,6 +97,12 @@ struct TruthFrame {
   // Mirror ray's first hit (camera-ray rules): world position, w = mesh id,
   // or w = -1 for none. Empty unless options.reflections.
   std::vector<glm::vec4> reflectionHit;
+  // What the mirror ray sees, shaded by the G-buffer's shading function
+  // (base color and texture times pipeline/passes.h lambertIrradiance with
+  // these hard shadows; the sky color where it escapes), rgb, w = 1 on
+  // mirror pixels. The reflection techniques' Frame::reflection is judged
+  // against it. Empty unless options.reflections.
+  std::vector<glm::vec4> reflectionColor;
   // Fraction of cosine-weighted hemisphere rays (around the normal facing
   // the camera) unoccluded within aoDistance; 1 for background. Empty unless
   // options.aoSamples > 0.
@@ -105,6 +119,7 @@ struct TruthFrame {
 // rasterizer draws. Built once, then queried for any number of frames.
 class GroundTruth {
  public:
+  // The scene must outlive the GroundTruth (reflections shade its materials).
   explicit GroundTruth(const Scene& scene);
   ~GroundTruth();
   GroundTruth(const GroundTruth&) = delete;

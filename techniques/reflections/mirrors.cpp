@@ -74,7 +74,36 @@ std::vector<TechniqueParameter> mirrorParameters() {
        "the mirrors, separated by commas; default every primitive with metallic 1 and roughness 0"},
       {"mirror_opacity", "0.2", "fraction in [0, 1]",
        "how much of the mirror's own shading is drawn over its reflection"},
+      {"mirror_floor", "", "world height",
+       "adds a mirror floor 'mirror_floor_added' at this height over the scene (empty: none)"},
   };
+}
+
+void addMirrorFloor(Scene& scene, const ParameterSet& parameters, std::string_view technique) {
+  if (parameters.text("mirror_floor").empty()) return;
+  const float y = parameters.number("mirror_floor");
+  if (!(y > scene.boundsMin.y && y < scene.boundsMax.y)) {
+    throw InputError(std::string(technique) + ": mirror_floor " + parameters.text("mirror_floor") +
+                     " is not inside the scene's height range");
+  }
+  Material material;
+  material.name = "mirror_floor_added";
+  material.baseColorFactor = glm::vec4(0.9f, 0.9f, 0.95f, 1.0f);
+  material.metallicFactor = 1.0f;
+  material.roughnessFactor = 0.0f;
+  MeshInstance floor;
+  floor.name = "mirror_floor_added";
+  floor.materialIndex = int(scene.materials.size());
+  const glm::vec3 lo = scene.boundsMin, hi = scene.boundsMax;
+  floor.positions = {{lo.x, y, lo.z}, {lo.x, y, hi.z}, {hi.x, y, hi.z}, {hi.x, y, lo.z}};
+  floor.normals.assign(4, glm::vec3(0, 1, 0));
+  floor.indices = {0, 1, 2, 0, 2, 3};
+  floor.updateBounds();
+  scene.materials.push_back(material);
+  scene.meshes.push_back(std::move(floor));
+  scene.updateBounds();
+  scene.log.push_back(std::string(technique) + ": added the mirror floor 'mirror_floor_added' at height " +
+                      parameters.text("mirror_floor"));
 }
 
 float mirrorOpacityParameter(const ParameterSet& parameters, std::string_view technique) {

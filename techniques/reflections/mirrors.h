@@ -39,9 +39,14 @@ bool isMirrorMaterial(const Material& material);
 std::vector<Mirror> findMirrors(const Scene& scene, std::string_view named, bool requirePlanar,
                                 std::string_view technique);
 
-// The parameters every reflection technique declares: mirror (node names)
-// and mirror_opacity.
+// The parameters every reflection technique declares: mirror (node names),
+// mirror_opacity and mirror_floor.
 std::vector<TechniqueParameter> mirrorParameters();
+// mirror_floor=Y: adds a mirror quad "mirror_floor_added" at height Y over
+// the scene's horizontal bounds, facing up (a flooded level's still water),
+// so that any scene can be given a reflective floor. A reflection
+// technique's prepareScene calls it.
+void addMirrorFloor(Scene& scene, const ParameterSet& parameters, std::string_view technique);
 float mirrorOpacityParameter(const ParameterSet& parameters, std::string_view technique);
 
 // The shadow technique a reflection technique's `shadows` parameter names:

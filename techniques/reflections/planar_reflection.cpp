@@ -29,6 +29,7 @@ std::vector<TechniqueParameter> PlanarReflectionTechnique::parameters() const {
 
 void PlanarReflectionTechnique::prepareScene(Scene& scene, const ParameterSet& parameters) const {
   const Technique& shadows = shadowTechniqueParameter(parameters, name());
+  addMirrorFloor(scene, parameters, name());
   shadows.prepareScene(scene, shadows.parse());
 }
 

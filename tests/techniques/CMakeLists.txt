@@ -3,6 +3,7 @@ add_executable(test_techniques
   test_pcf.cpp
   test_depth_layer_shadow_maps.cpp
   test_cascaded_shadow_map.cpp
+  test_planar_reflection.cpp
   test_planar_shadow.cpp
   test_raytraced_shadow.cpp
   test_shadow_map.cpp

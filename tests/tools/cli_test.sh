@@ -158,7 +158,7 @@ for scene in default open-meshes nested-volumes; do
 done
 cmp -s "$work/builtin-default.png" "$work/builtin-open-meshes.png" && fail "built-in scenes differ" || pass
 expect_error "unknown built-in scene" "$work/builtin-bad.png" render builtin:nope --out "$work/builtin-bad.png"
-grep -q "unknown built-in scene 'nope' (default, open-meshes, nested-volumes)" "$work/stderr" && pass \
+grep -q "unknown built-in scene 'nope' (default, open-meshes, nested-volumes, mirrors)" "$work/stderr" && pass \
   || fail "the unknown built-in scene's error lists the names: $(cat "$work/stderr")"
 
 # --- shadowlab diff and sweep ------------------------------------------------------
@@ -310,5 +310,33 @@ fi
 SHADOWLAB=$(realpath "$shadowlab") STUDY_SCENES=nope bash "$study" "$work/study-bad" >/dev/null 2>"$work/stderr"
 [[ $? -eq 2 ]] && grep -q "unknown scene 'nope'" "$work/stderr" && [[ ! -e $work/study-bad ]] && pass \
   || fail "the study refuses an unknown scene and writes nothing"
+
+# --- reflections: the diff's reflection figures and pictures, bad parameters, the study --
+if "$shadowlab" diff builtin:mirrors --technique planar-reflection --set method=camera --set shadows=raytraced-shadow \
+  --width 96 --height 54 --report "$work/mirror" >/dev/null 2>"$work/stderr"; then
+  grep -q '"mirror_pixels": [1-9]' "$work/mirror/metrics.json" && [[ -s $work/mirror/reflection_errors.png ]] \
+    && [[ -s $work/mirror/truth_reflection.png ]] && grep -q 'Reflections' "$work/mirror/index.html" && pass \
+    || fail "diff of planar-reflection writes its reflection figures and pictures"
+else
+  fail "diff of planar-reflection: $(head -c 300 "$work/stderr")"
+fi
+out="$work/mirror-bad.png"
+expect_error "planar-reflection: non-planar mirror" "$out" render builtin:mirrors --technique planar-reflection \
+  --set mirror=sphere --width 32 --height 32 --out "$out"
+expect_error "planar-reflection: unknown method" "$out" render builtin:mirrors --technique planar-reflection \
+  --set method=bent --width 32 --height 32 --out "$out"
+expect_error "planar-reflection: reflection as shadows" "$out" render builtin:mirrors --technique planar-reflection \
+  --set shadows=planar-reflection --width 32 --height 32 --out "$out"
+expect_error "--reflection-threshold 0" "$work/mirror-bad" diff builtin:mirrors --technique planar-reflection \
+  --reflection-threshold 0 --width 32 --height 32 --report "$work/mirror-bad"
+reflection_study=$(dirname "$0")/../../tools/reflection_study.sh
+if SHADOWLAB=$(realpath "$shadowlab") STUDY_WIDTH=64 STUDY_HEIGHT=36 STUDY_SCENES=mirrors \
+  bash "$reflection_study" "$work/rstudy" >"$work/stdout" 2>"$work/stderr"; then
+  awk '$1 == "planar-geometry" { found = ($2 > 100) } END { exit !found }' "$work/rstudy/summary.txt" \
+    && [[ -s $work/rstudy/index.html ]] && [[ -s $work/rstudy/mirrors-planar-camera/reflection.png ]] && pass \
+    || fail "the reflection study wrote its reports and summary"
+else
+  fail "reflection_study.sh: $(head -c 300 "$work/stderr")"
+fi
 
 summary "cli"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Determinism gate (issue 4): the default scene and the zdm2 arena give the
+# Determinism gate (issue 4): the default scene, the mirror scene (its reflection
+# techniques) and the zdm2 arena give the
 # same bytes for 1, 2 and 7 threads and across two runs: the image and every
 # AOV of every technique, the truth's buffers, and the diff's metrics and
 # images. A technique added to the registry is gated without a change here.
@@ -29,17 +30,21 @@ runs() {
   done
 }
 
-scenes=(default)
+scenes=(default builtin:mirrors)
 [[ -f $shared/scenes/sauerbraten_zdm2/zdm2.glb ]] && scenes+=("$shared/scenes/sauerbraten_zdm2/zdm2.glb") \
   || echo "note: zdm2 not found under $shared; gating the default scene only"
 techniques=$("$shadowlab" techniques | grep -oE '^[a-z][a-z0-9-]*' | sort -u)
+# The mirror scene gates what only it exercises: the reflection techniques.
+reflection_techniques=$(grep -xE 'planar-reflection|environment-map|parallax-cube-map' <<<"$techniques")
 
 for scene in "${scenes[@]}"; do
   name=$(basename "$scene" .glb)
   sceneArgs=()
   [[ $scene == default ]] || sceneArgs=("$scene")
   rm -rf "$work"/t*
-  for technique in $techniques; do
+  gated=$techniques
+  [[ $scene == builtin:mirrors ]] && gated=$reflection_techniques
+  for technique in $gated; do
     render() {
       local d=$out/$technique
       mkdir -p "$d"

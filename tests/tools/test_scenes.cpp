@@ -9,6 +9,7 @@
 
 #include "pipeline/gltf_loader.h"
 #include "pipeline/report/classify.h"
+#include "pipeline/report/reflection_error.h"
 #include "pipeline/scene_defaults.h"
 #include "pipeline/truth/ground_truth.h"
 #include "techniques/planar_shadow.h"
@@ -102,6 +103,42 @@ TEST(ShadowVolumeScenes, Zdm2CountsMatchTheTruthAwayFromCountEdges) {
       EXPECT_EQ(c.stencilCountErrors - c.stencilCountErrorsAtEdges, 0) << what;
       EXPECT_LE(double(c.counts.falseTotal()), 0.001 * double(c.counts.counted)) << what;
     }
+  }
+}
+
+// The zdm2 arena with a mirror floor at height 20 (its lower parts
+// flooded), both planar-reflection methods, shadows from Embree's rays:
+// against the truth's mirror rays only the fill rule and interpolation are
+// left (at 640 x 360, 4 of 34,624 mirror pixels are off by more than 0.05).
+TEST(ReflectionScenes, Zdm2MirrorFloorMatchesTheTruth) {
+  const std::filesystem::path file = kScenes / "sauerbraten_zdm2" / "zdm2.glb";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is missing";
+  Scene scene = loadGltf(file);
+  addDefaultViewAndLights(scene);
+  const Technique* technique = findTechnique("planar-reflection");
+  technique->prepareScene(scene, technique->parse({"mirror_floor=20"}));
+  const truth::GroundTruth groundTruth(scene);
+  FrameRequest request;
+  request.scene = &scene;
+  request.camera = scene.cameras.front();
+  request.camera.eye = {0, 700, 500};
+  request.camera.target = {0, 0, 0};
+  request.lights = scene.lights;
+  request.width = 320;
+  request.height = 180;
+  RenderContext context({2, 32});
+  for (const char* method : {"method=geometry", "method=camera"}) {
+    const Frame frame = technique->render(context, request, technique->parse({method, "shadows=raytraced-shadow"}));
+    truth::TruthOptions options;
+    options.reflections = true;
+    options.mirrorMeshes = frame.mirrorMeshes;
+    options.mirrorOpacity = frame.mirrorOpacity;
+    const truth::TruthFrame truth = groundTruth.compute(frame, request.camera, request.lights, options);
+    const auto error = report::reflectionErrorOf(frame, truth);
+    ASSERT_TRUE(error.has_value()) << method;
+    EXPECT_GT(error->mirrorPixels, 5000) << method;
+    EXPECT_LT(error->rms, 0.01) << method;
+    EXPECT_LE(error->overPercent(), 0.2) << method;
   }
 }
 
