@@ -20,7 +20,7 @@ add_library(shadowlab_techniques STATIC
   shadow_volumes/shadow_volume.cpp
   reflections/mirrors.cpp
   reflections/planar_reflection.cpp
-  reflections/cube_map.cpp
+  reflections/cube_map.cpp reflections/environment_probe.cpp reflections/environment_map.cpp reflections/parallax_cube_map.cpp
 )
 target_include_directories(shadowlab_techniques PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadowlab_techniques PUBLIC shadowlab_pipeline shadowlab_raster shadowlab_truth)

@@ -11,6 +11,8 @@
 #include "techniques/pcf.h"
 #include "techniques/planar_shadow.h"
 #include "techniques/raytraced_shadow.h"
+#include "techniques/reflections/environment_map.h"
+#include "techniques/reflections/parallax_cube_map.h"
 #include "techniques/reflections/planar_reflection.h"
 #include "techniques/second_depth_shadow_map.h"
 #include "techniques/shadow_map.h"
@@ -77,6 +79,8 @@ const std::vector<std::unique_ptr<Technique>>& techniqueRegistry() {
     all.push_back(std::make_unique<ShadowVolumeTechnique>());
     all.push_back(std::make_unique<RaytracedShadowTechnique>());
     all.push_back(std::make_unique<PlanarReflectionTechnique>());
+    all.push_back(std::make_unique<EnvironmentMapTechnique>());
+    all.push_back(std::make_unique<ParallaxCubeMapTechnique>());
     return all;
   }();
   return registry;

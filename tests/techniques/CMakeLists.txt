@@ -11,7 +11,7 @@ add_executable(test_techniques
   test_shadow_volume_culling.cpp
   test_shadow_volume_counts.cpp
   test_unshadowed.cpp
-  test_cube_map.cpp
+  test_cube_map.cpp test_environment_map.cpp
 )
 target_link_libraries(test_techniques PRIVATE shadowlab_techniques shadowlab_truth shadowlab_report GTest::gtest_main)
 target_compile_definitions(test_techniques PRIVATE SHADOWLAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
