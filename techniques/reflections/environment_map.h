@@ -32,22 +32,20 @@
 // chain at grazing angles, and by design with min_lod > 0.
 #pragma once
 
-#include "techniques/technique.h"
+#include "techniques/reflections/environment_probe.h"
 
 namespace sl {
 
-class EnvironmentMapTechnique : public Technique {
+class EnvironmentMapTechnique : public EnvironmentProbeTechnique {
  public:
   std::string_view name() const override { return "environment-map"; }
   std::string_view summary() const override {
     return "mirrors reflect a cube map rendered from a probe point, by the reflected direction alone";
   }
-  std::vector<TechniqueParameter> parameters() const override;
-  bool drawsReflections() const override { return true; }
-  void prepareScene(Scene& scene, const ParameterSet& parameters) const override;
-  using Technique::render;
-  void render(RenderContext& context, const FrameRequest& request, const ParameterSet& parameters,
-              Frame& frame) const override;
+
+ protected:
+  EnvironmentLookup lookupFor(const FrameRequest& request, const ParameterSet& parameters,
+                              const EnvironmentProbe& probe) const override;
 };
 
 }  // namespace sl

@@ -217,4 +217,15 @@ void renderEnvironmentReflection(RenderContext& context, const FrameRequest& req
   composeMirrorPixels(rasterizer, probe.opacity, frame);
 }
 
+void EnvironmentProbeTechnique::prepareScene(Scene& scene, const ParameterSet& parameters) const {
+  const Technique& shadows = shadowTechniqueParameter(parameters, name());
+  shadows.prepareScene(scene, shadows.parse());
+}
+
+void EnvironmentProbeTechnique::render(RenderContext& context, const FrameRequest& request,
+                                       const ParameterSet& parameters, Frame& frame) const {
+  const EnvironmentProbe probe = environmentProbeFrom(*request.scene, request.camera.eye, parameters, name());
+  renderEnvironmentReflection(context, request, probe, lookupFor(request, parameters, probe), frame);
+}
+
 }  // namespace sl

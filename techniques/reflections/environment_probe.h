@@ -68,6 +68,23 @@ using EnvironmentLookup = std::function<glm::vec3(const glm::vec3& pWorld, const
 void renderEnvironmentReflection(RenderContext& context, const FrameRequest& request, const EnvironmentProbe& probe,
                                  const EnvironmentLookup& lookup, Frame& frame);
 
+// The base of both techniques: reflections drawn, the shadows technique's
+// scene preparation, the probe's parameters, and the render by a lookup.
+class EnvironmentProbeTechnique : public Technique {
+ public:
+  std::vector<TechniqueParameter> parameters() const override { return environmentProbeParameters(); }
+  bool drawsReflections() const override { return true; }
+  void prepareScene(Scene& scene, const ParameterSet& parameters) const override;
+  using Technique::render;
+  void render(RenderContext& context, const FrameRequest& request, const ParameterSet& parameters,
+              Frame& frame) const override;
+
+ protected:
+  // The direction to sample by, for the probe and parameters of this frame.
+  virtual EnvironmentLookup lookupFor(const FrameRequest& request, const ParameterSet& parameters,
+                                      const EnvironmentProbe& probe) const = 0;
+};
+
 // The interpolated shading normal of the visible triangle at pWorld
 // (barycentric weights of pWorld in it), unit length; the face normal for a
 // degenerate triangle.

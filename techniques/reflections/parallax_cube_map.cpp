@@ -15,11 +15,6 @@ std::vector<TechniqueParameter> ParallaxCubeMapTechnique::parameters() const {
   return all;
 }
 
-void ParallaxCubeMapTechnique::prepareScene(Scene& scene, const ParameterSet& parameters) const {
-  const Technique& shadows = shadowTechniqueParameter(parameters, name());
-  shadows.prepareScene(scene, shadows.parse());
-}
-
 glm::vec3 parallaxCorrectedDirection(const glm::vec3& pWorld, const glm::vec3& reflectedWorld,
                                      const glm::vec3& probeWorld, const glm::vec3& boxMin, const glm::vec3& boxMax) {
   // Inside the box, with a tolerance for points on its faces.
@@ -39,9 +34,8 @@ glm::vec3 parallaxCorrectedDirection(const glm::vec3& pWorld, const glm::vec3& r
   return glm::dot(fromProbe, fromProbe) > 0.0f ? fromProbe : reflectedWorld;
 }
 
-void ParallaxCubeMapTechnique::render(RenderContext& context, const FrameRequest& request,
-                                      const ParameterSet& parameters, Frame& frame) const {
-  const EnvironmentProbe probe = environmentProbeFrom(*request.scene, request.camera.eye, parameters, name());
+EnvironmentLookup ParallaxCubeMapTechnique::lookupFor(const FrameRequest& request, const ParameterSet& parameters,
+                                                      const EnvironmentProbe& probe) const {
   glm::vec3 boxMin = request.scene->boundsMin, boxMax = request.scene->boundsMax;
   if (!parameters.text("box").empty()) {
     const std::vector<float> box = numberListParameter(parameters, "box", 6, name());
@@ -52,12 +46,9 @@ void ParallaxCubeMapTechnique::render(RenderContext& context, const FrameRequest
                        parameters.text("box") + "'");
     }
   }
-  renderEnvironmentReflection(
-      context, request, probe,
-      [&](const glm::vec3& pWorld, const glm::vec3& reflectedWorld) {
-        return parallaxCorrectedDirection(pWorld, reflectedWorld, probe.probeWorld, boxMin, boxMax);
-      },
-      frame);
+  return [probeWorld = probe.probeWorld, boxMin, boxMax](const glm::vec3& pWorld, const glm::vec3& reflectedWorld) {
+    return parallaxCorrectedDirection(pWorld, reflectedWorld, probeWorld, boxMin, boxMax);
+  };
 }
 
 }  // namespace sl

@@ -25,22 +25,21 @@
 // it); a box smaller than the room cuts reflections short.
 #pragma once
 
-#include "techniques/technique.h"
+#include "techniques/reflections/environment_probe.h"
 
 namespace sl {
 
-class ParallaxCubeMapTechnique : public Technique {
+class ParallaxCubeMapTechnique : public EnvironmentProbeTechnique {
  public:
   std::string_view name() const override { return "parallax-cube-map"; }
   std::string_view summary() const override {
     return "environment-map with a box proxy of the room: parallax-corrected cube map lookups";
   }
   std::vector<TechniqueParameter> parameters() const override;
-  bool drawsReflections() const override { return true; }
-  void prepareScene(Scene& scene, const ParameterSet& parameters) const override;
-  using Technique::render;
-  void render(RenderContext& context, const FrameRequest& request, const ParameterSet& parameters,
-              Frame& frame) const override;
+
+ protected:
+  EnvironmentLookup lookupFor(const FrameRequest& request, const ParameterSet& parameters,
+                              const EnvironmentProbe& probe) const override;
 };
 
 // The corrected lookup direction: from the probe to where the ray from

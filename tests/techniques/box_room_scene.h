@@ -26,6 +26,7 @@
 #include <glm/gtc/constants.hpp>
 
 #include "pipeline/scene.h"
+#include "square_occluder_scene.h"
 
 namespace sl::test {
 
@@ -130,20 +131,13 @@ struct BoxRoom {
     return m;
   }
 
-  // A rectangle facing `normal`, half sizes along u and v, counter-clockwise
-  // seen from the front, flat normals.
+  // A rectangle facing `normal`, half sizes along u and v, flat normals.
   static void addQuad(MeshInstance& mesh, const glm::vec3& c, const glm::vec3& normal, const glm::vec3& u,
                       const glm::vec3& v, float halfU, float halfV) {
-    std::array<glm::vec3, 4> corners{c - halfU * u - halfV * v, c + halfU * u - halfV * v, c + halfU * u + halfV * v,
-                                     c - halfU * u + halfV * v};
-    if (glm::dot(glm::cross(corners[1] - corners[0], corners[2] - corners[0]), normal) < 0.0f)
-      std::swap(corners[1], corners[3]);
-    const uint32_t first = uint32_t(mesh.positions.size());
-    for (const glm::vec3& corner : corners) {
-      mesh.positions.push_back(corner);
-      mesh.normals.push_back(normal);
-    }
-    mesh.indices.insert(mesh.indices.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
+    square_occluder_detail::addQuad(mesh,
+                                    {c - halfU * u - halfV * v, c + halfU * u - halfV * v, c + halfU * u + halfV * v,
+                                     c - halfU * u + halfV * v},
+                                    normal);
   }
 
   // UV sphere, outward counter-clockwise faces, smooth normals.
