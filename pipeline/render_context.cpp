@@ -3,8 +3,9 @@
 namespace sl {
 
 raster::Framebuffer& FramebufferPool::get(std::string_view role, const raster::FramebufferDesc& desc) {
-  auto it = entries_.find(role);
-  if (it == entries_.end()) it = entries_.emplace(std::string(role), Entry{}).first;
+  const std::string key = prefix_ + std::string(role);
+  auto it = entries_.find(key);
+  if (it == entries_.end()) it = entries_.emplace(key, Entry{}).first;
   Entry& entry = it->second;
   const raster::FramebufferDesc& old = entry.desc;
   const bool same = entry.framebuffer && old.width == desc.width && old.height == desc.height &&

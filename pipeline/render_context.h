@@ -20,8 +20,17 @@ class FramebufferPool {
   // differs from last time. Its contents are whatever the last user left:
   // clear it before drawing.
   raster::Framebuffer& get(std::string_view role, const raster::FramebufferDesc& desc);
+  // Until set back, every role asked for is prefixed by `prefix`: a
+  // technique's sub-renders at another size (a cube map's faces) then keep
+  // framebuffers of their own instead of reallocating the caller's on every
+  // frame. Returns the previous prefix ("" by default).
+  std::string setRolePrefix(std::string prefix) {
+    std::swap(prefix, prefix_);
+    return prefix;
+  }
 
  private:
+  std::string prefix_;
   struct Entry {
     raster::FramebufferDesc desc;
     std::unique_ptr<raster::Framebuffer> framebuffer;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace sl {
 
@@ -175,6 +176,14 @@ CubeMap renderCubeMap(RenderContext& context, const FrameRequest& request, const
   faceRequest.recordShadowCasters = false;
   faceRequest.recordStencilFill = false;
   faceRequest.clipPlane = ClipPlane(0.0f);
+  // The faces keep framebuffers of their own (another size than the
+  // camera's), restored even when a render throws.
+  struct RolePrefix {
+    FramebufferPool& pool;
+    std::string previous;
+    ~RolePrefix() { pool.setRolePrefix(previous); }
+  } scope{context.framebuffers, context.framebuffers.setRolePrefix("")};
+  context.framebuffers.setRolePrefix(scope.previous + "cube-face/");
   Frame view;
   for (int f = 0; f < kCubeFaceCount; ++f) {
     faceRequest.camera = cubeFaceCamera(probeWorld, f, nearPlane);
