@@ -148,21 +148,64 @@ float angleBetween(const glm::vec3& a, const glm::vec3& b) {
   return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
 }
 
+// Step 3: each mirror pixel's sample direction, zero elsewhere. mirrorOf
+// holds the mirror mesh per pixel, -1 for none.
+std::vector<glm::vec3> sampleDirections(raster::Rasterizer& rasterizer, const FrameRequest& request,
+                                        const EnvironmentProbe& probe, const EnvironmentLookup& lookup,
+                                        const Frame& frame, const std::vector<int32_t>& mirrorOf) {
+  const int width = frame.width;
+  std::vector<glm::vec3> sampleDirection(mirrorOf.size(), glm::vec3(0.0f));
+  rasterizer.parallelFor(frame.height, [&](int y) {
+    for (size_t p = size_t(y) * size_t(width), end = p + size_t(width); p < end; ++p) {
+      if (mirrorOf[p] < 0) continue;
+      const glm::vec3 pWorld(frame.position[p]);
+      const glm::vec3 view = glm::normalize(pWorld - request.camera.eye);
+      const glm::vec3 n = mirrorNormal(*request.scene, frame, p, probe.shadingNormal);
+      const glm::vec3 reflected = glm::normalize(view - 2.0f * glm::dot(view, n) * n);
+      sampleDirection[p] = glm::normalize(lookup(pWorld, reflected));
+    }
+  });
+  return sampleDirection;
+}
+
+// Steps 4 and 5: the footprint against the neighbours on the same mirror,
+// the trilinear sample at max(min_lod, footprint lod).
+void sampleReflections(raster::Rasterizer& rasterizer, const CubeMap& cube, float minLod,
+                       const std::vector<glm::vec3>& sampleDirection, const std::vector<int32_t>& mirrorOf,
+                       Frame& frame) {
+  const int width = frame.width, height = frame.height;
+  const size_t pixels = mirrorOf.size(), none = pixels;
+  const auto neighbour = [&](size_t p, size_t forward, size_t backward) -> const glm::vec3* {
+    if (forward < pixels && mirrorOf[forward] == mirrorOf[p]) return &sampleDirection[forward];
+    if (backward < pixels && mirrorOf[backward] == mirrorOf[p]) return &sampleDirection[backward];
+    return nullptr;
+  };
+  rasterizer.parallelFor(height, [&](int y) {
+    for (int x = 0; x < width; ++x) {
+      const size_t p = size_t(y) * size_t(width) + size_t(x);
+      if (mirrorOf[p] < 0) continue;
+      const glm::vec3* right = neighbour(p, x + 1 < width ? p + 1 : none, x > 0 ? p - 1 : none);
+      const glm::vec3* below =
+          neighbour(p, y + 1 < height ? p + size_t(width) : none, y > 0 ? p - size_t(width) : none);
+      float angle = 0.0f;
+      if (right) angle = std::max(angle, angleBetween(sampleDirection[p], *right));
+      if (below) angle = std::max(angle, angleBetween(sampleDirection[p], *below));
+      const float lod = cube.footprintLod(sampleDirection[p], angle);
+      frame.reflection[p] = glm::vec4(cube.sampleLod(sampleDirection[p], lod, minLod), 1.0f);
+    }
+  });
+}
+
 }  // namespace
 
 void renderEnvironmentReflection(RenderContext& context, const FrameRequest& request, const EnvironmentProbe& probe,
                                  const EnvironmentLookup& lookup, Frame& frame) {
-  const Scene& scene = *request.scene;
-  raster::Rasterizer& rasterizer = context.rasterizer;
-
   // Step 2 first: the frame is copied out of the framebuffers, which the
   // cube map's renders then reuse.
   probe.shadows->render(context, request, probe.shadows->parse(), frame);
-  const int width = frame.width, height = frame.height;
-  const size_t pixels = size_t(width) * size_t(height);
+  const size_t pixels = size_t(frame.width) * size_t(frame.height);
 
-  // Step 3: each mirror pixel's sample direction (zero elsewhere).
-  std::vector<glm::vec3> sampleDirection(pixels, glm::vec3(0.0f));
+  // The mirror pixels, then what they reflect (step 1 only when one is seen).
   std::vector<int32_t> mirrorOf(pixels, -1);
   bool anyMirror = false;
   for (size_t p = 0; p < pixels; ++p) {
@@ -171,50 +214,20 @@ void renderEnvironmentReflection(RenderContext& context, const FrameRequest& req
       anyMirror = true;
     }
   }
-  rasterizer.parallelFor(height, [&](int y) {
-    for (size_t p = size_t(y) * size_t(width), end = p + size_t(width); p < end; ++p) {
-      if (mirrorOf[p] < 0) continue;
-      const glm::vec3 pWorld(frame.position[p]);
-      const glm::vec3 view = glm::normalize(pWorld - request.camera.eye);
-      const glm::vec3 n = mirrorNormal(scene, frame, p, probe.shadingNormal);
-      const glm::vec3 reflected = glm::normalize(view - 2.0f * glm::dot(view, n) * n);
-      sampleDirection[p] = glm::normalize(lookup(pWorld, reflected));
-    }
-  });
-
-  // Step 1, only when a mirror is seen.
   frame.reflection.assign(pixels, glm::vec4(0.0f));
   if (anyMirror) {
+    const std::vector<glm::vec3> sampleDirection =
+        sampleDirections(context.rasterizer, request, probe, lookup, frame, mirrorOf);
     const CubeMap cube = renderCubeMap(context, request, *probe.shadows, probe.shadows->parse(), probe.probeWorld,
                                        probe.size, probe.nearPlane);
-    // Steps 4 and 5: the footprint against the neighbours on the same mirror.
-    const auto neighbour = [&](size_t p, size_t forward, size_t backward) -> const glm::vec3* {
-      if (forward < pixels && mirrorOf[forward] == mirrorOf[p]) return &sampleDirection[forward];
-      if (backward < pixels && mirrorOf[backward] == mirrorOf[p]) return &sampleDirection[backward];
-      return nullptr;
-    };
-    rasterizer.parallelFor(height, [&](int y) {
-      for (int x = 0; x < width; ++x) {
-        const size_t p = size_t(y) * size_t(width) + size_t(x);
-        if (mirrorOf[p] < 0) continue;
-        const size_t none = pixels;
-        const glm::vec3* right = neighbour(p, x + 1 < width ? p + 1 : none, x > 0 ? p - 1 : none);
-        const glm::vec3* below = neighbour(p, y + 1 < height ? p + size_t(width) : none,
-                                           y > 0 ? p - size_t(width) : none);
-        float angle = 0.0f;
-        if (right) angle = std::max(angle, angleBetween(sampleDirection[p], *right));
-        if (below) angle = std::max(angle, angleBetween(sampleDirection[p], *below));
-        const float lod = cube.footprintLod(sampleDirection[p], angle);
-        frame.reflection[p] = glm::vec4(cube.sampleLod(sampleDirection[p], lod, probe.minLod), 1.0f);
-      }
-    });
+    sampleReflections(context.rasterizer, cube, probe.minLod, sampleDirection, mirrorOf, frame);
   }
 
   frame.mirrorMeshes.clear();
   for (const Mirror& mirror : probe.mirrors) frame.mirrorMeshes.push_back(mirror.meshId);
   frame.reflectionDepth = 1;
   frame.mirrorOpacity = probe.opacity;
-  composeMirrorPixels(rasterizer, probe.opacity, frame);
+  composeMirrorPixels(context.rasterizer, probe.opacity, frame);
 }
 
 void EnvironmentProbeTechnique::prepareScene(Scene& scene, const ParameterSet& parameters) const {

@@ -8,10 +8,10 @@
 //      (cube_map.h), so its faces carry that technique's shadows.
 //   2. The frame itself: the `shadows` technique from the camera.
 //   3. Per mirror pixel (frame.meshId a mirror): the view ray eye -> pixel
-//      position reflected about the pixel's normal (the interpolated shading
-//      normal with normal=shading, the G-buffer's face normal with
-//      normal=face; either turned to face the camera), handed to the lookup
-//      for the direction to sample.
+//      position reflected about the pixel's normal (with normal=shading the
+//      interpolated vertex normal, turned to the side of the G-buffer's face
+//      normal, which faces the camera; with normal=face that face normal),
+//      handed to the lookup for the direction to sample.
 //   4. The LOD: the largest angle between the pixel's sample direction and
 //      its right and lower neighbours' (left and upper at the image's or the
 //      mirror's border), as cube map texels (CubeMap::footprintLod), clamped
