@@ -233,6 +233,8 @@ TEST(CubeMapRender, FaceCamerasPutEachDirectionOnTheTexelTheGlRulesSelect) {
   const FrameRequest request = test::smallRequest(room.scene, 64, 64);
   const int size = 32;
   const CubeMap cube = renderCubeMap(context, request, *unshadowed, unshadowed->parse(), room.centre, size, 0.01f);
+  // The faces' framebuffer role prefix is set back afterwards.
+  EXPECT_EQ(context.framebuffers.setRolePrefix(""), "");
   const auto nearest = [&](const glm::vec3& direction) {
     const CubeFaceCoords c = selectCubeFace(direction);
     return cube.texel(0, c.face, std::min(int(c.s * size), size - 1), std::min(int(c.t * size), size - 1));

@@ -186,6 +186,37 @@ TEST(EnvironmentMap, ParallaxCorrectionFixesThePlanarMirrorsSmear) {
   EXPECT_LT(parallaxError, 0.01);
 }
 
+// Variance of the reflection plane's mean color over the mirror pixels.
+double reflectionVariance(const Frame& frame) {
+  double sum = 0.0, sumSquares = 0.0;
+  size_t count = 0;
+  for (const glm::vec4& r : frame.reflection) {
+    if (r.w != 1.0f) continue;
+    const double v = double(r.r + r.g + r.b) / 3.0;
+    sum += v;
+    sumSquares += v * v;
+    ++count;
+  }
+  EXPECT_GT(count, 1000u);
+  const double mean = count ? sum / double(count) : 0.0;
+  return count ? sumSquares / double(count) - mean * mean : 0.0;
+}
+
+// min_lod = 6 on faces of 64 samples the 1x1 level everywhere: the walls
+// and markers are gone from the reflection, only the blend of six face
+// means is left (the lecture's "clamp the minimum lod to the blur you need").
+TEST(EnvironmentMap, MinLodBlursTheReflection) {
+  const test::BoxRoom room(test::RoomMirror::Floor);
+  const std::vector<std::string> common{"size=64", "shadows=unshadowed", "probe=0,2,0"};
+  std::vector<std::string> blurred = common;
+  blurred.push_back("min_lod=6");
+  const double sharp = reflectionVariance(renderWith(room.scene, "environment-map", common));
+  const double blur = reflectionVariance(renderWith(room.scene, "environment-map", blurred));
+  // Measured: 0.0147 sharp, 0.00034 at min_lod 6.
+  EXPECT_GT(sharp, 0.005);
+  EXPECT_LT(blur, 0.1 * sharp);
+}
+
 TEST(ParallaxCubeMap, CorrectedDirectionPointsFromTheProbeToTheBoxExit) {
   const glm::vec3 boxMin(-4, 0, -4), boxMax(4, 4, 4), probe(0, 2, 0);
   // From (1, 0, 1) straight up: leaves through the ceiling at (1, 4, 1).
