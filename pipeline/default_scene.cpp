@@ -266,13 +266,60 @@ Scene makeMirrorScene() {
   return scene;
 }
 
-std::vector<std::string> builtinSceneNames() { return {"default", "open-meshes", "nested-volumes", "mirrors"}; }
+Scene makeMirrorRoomScene() {
+  Scene scene;
+  enum : int { kRed, kGreen, kBlue, kYellow, kMagenta, kCyan, kGrey, kMirror };
+  scene.materials = {material("red", {0.9f, 0.15f, 0.1f}),    material("green", {0.15f, 0.75f, 0.15f}),
+                     material("blue", {0.15f, 0.25f, 0.9f}),   material("yellow", {0.85f, 0.8f, 0.15f}),
+                     material("magenta", {0.8f, 0.15f, 0.8f}), material("cyan", {0.15f, 0.8f, 0.8f}),
+                     material("grey", {0.7f, 0.7f, 0.7f})};
+  Material mirror = material("mirror", {0.9f, 0.9f, 0.95f});
+  mirror.metallicFactor = 1.0f;  // glTF's perfect mirror (metallic 1, roughness 0)
+  mirror.roughnessFactor = 0.0f;
+  scene.materials.push_back(mirror);
+
+  // The six walls of the room x, z in [-5, 5], y in [0, 4], facing inwards.
+  const glm::vec3 centre(0.0f, 2.0f, 0.0f);
+  const float half[3] = {5.0f, 2.0f, 5.0f};
+  const int colors[6] = {kRed, kGreen, kBlue, kYellow, kMagenta, kCyan};
+  const char* names[6] = {"wall_east", "wall_west", "ceiling", "floor", "wall_south", "wall_north"};
+  for (int wall = 0; wall < 6; ++wall) {
+    const int axis = wall / 2;
+    const float sign = wall % 2 == 0 ? 1.0f : -1.0f;
+    glm::vec3 outward(0.0f), u(0.0f);
+    outward[axis] = sign;
+    u[(axis + 1) % 3] = 1.0f;
+    MeshInstance mesh = namedMesh(names[wall], colors[wall]);
+    addFace(mesh, centre + half[axis] * outward, -outward, u, half[(axis + 1) % 3], half[(axis + 2) % 3]);
+    scene.meshes.push_back(mesh);
+  }
+  MeshInstance tile = namedMesh("mirror_floor", kMirror);
+  addFace(tile, {0.0f, 0.01f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}, 3.0f, 3.0f);
+  MeshInstance pillar = namedMesh("pillar", kGrey);
+  addBoxFaces(pillar, {-2.5f, 1.0f, -3.5f}, {0.4f, 1.0f, 0.4f}, true);
+  scene.meshes.push_back(tile);
+  scene.meshes.push_back(pillar);
+  scene.cameras = {cameraAt({0.5f, 2.6f, 4.5f}, {0.0f, 0.5f, -1.0f}, 60.0f)};
+  Light lamp;
+  lamp.type = Light::Type::Point;
+  lamp.name = "lamp";
+  lamp.position = {1.0f, 3.5f, 1.0f};
+  scene.lights = {lamp};
+  scene.updateBounds();
+  scene.log = {"built-in scene mirror-room"};
+  return scene;
+}
+
+std::vector<std::string> builtinSceneNames() {
+  return {"default", "open-meshes", "nested-volumes", "mirrors", "mirror-room"};
+}
 
 std::optional<Scene> makeBuiltinScene(std::string_view name) {
   if (name == "default") return makeDefaultScene();
   if (name == "open-meshes") return makeOpenMeshScene();
   if (name == "nested-volumes") return makeNestedVolumesScene();
   if (name == "mirrors") return makeMirrorScene();
+  if (name == "mirror-room") return makeMirrorRoomScene();
   return std::nullopt;
 }
 

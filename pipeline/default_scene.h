@@ -29,6 +29,11 @@
 //                     (glTF mirror material: metallic 1, roughness 0), which
 //                     see each other, and a box standing through the wall's
 //                     plane ("box_through_wall").
+//   "mirror-room"     a closed room (x, z in [-5, 5], y in [0, 4]) of six
+//                     coloured walls facing inwards, a mirror tile on its
+//                     floor, a pillar standing in it, a lamp under the
+//                     ceiling: where a parallax-corrected cube map with the
+//                     room as its box is right but for the pillar.
 #pragma once
 
 #include <optional>
@@ -44,8 +49,9 @@ Scene makeDefaultScene();
 Scene makeOpenMeshScene();
 Scene makeNestedVolumesScene();
 Scene makeMirrorScene();
+Scene makeMirrorRoomScene();
 
-// "default", "open-meshes", "nested-volumes", "mirrors".
+// "default", "open-meshes", "nested-volumes", "mirrors", "mirror-room".
 std::vector<std::string> builtinSceneNames();
 // The built-in scene of that name; nullopt for an unknown name.
 std::optional<Scene> makeBuiltinScene(std::string_view name);

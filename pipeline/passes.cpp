@@ -164,6 +164,10 @@ void frameFromGBuffer(raster::Rasterizer& rasterizer, const raster::Framebuffer&
   frame.stencilFill.clear();  // a technique with stencil passes fills it
   frame.visibility.assign(pixels * size_t(lightCount), 1.0f);
   frame.shadowCaster.clear();  // a technique that knows its casters fills it
+  frame.reflection.clear();    // so do the reflection techniques
+  frame.mirrorMeshes.clear();
+  frame.reflectionDepth = 0;
+  frame.mirrorOpacity = 0.0f;
   frame.position.resize(pixels);
   frame.normal.resize(pixels);
   frame.meshId.resize(pixels);

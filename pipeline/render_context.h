@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "pipeline/frame.h"
 #include "raster/rasterizer.h"
 
 namespace sl {
@@ -42,6 +43,15 @@ struct RenderContext {
   explicit RenderContext(const raster::RasterConfig& config = {}) : rasterizer(config) {}
   raster::Rasterizer rasterizer;
   FramebufferPool framebuffers;
+
+  // A frame kept under `role` from one frame to the next, for what a
+  // technique renders besides its own frame (a reflection's view of the
+  // scene): as with the framebuffers, a fresh one's page faults cost more
+  // than filling it. Its contents are whatever the last user left.
+  Frame& scratchFrame(std::string_view role);
+
+ private:
+  std::map<std::string, Frame, std::less<>> scratchFrames_;
 };
 
 }  // namespace sl

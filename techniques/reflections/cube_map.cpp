@@ -31,8 +31,8 @@ std::vector<glm::vec3> boxDownsample(const std::vector<glm::vec3>& face, int siz
   std::vector<glm::vec3> smaller(size_t(half) * size_t(half));
   for (int j = 0; j < half; ++j) {
     for (int i = 0; i < half; ++i) {
-      const size_t row0 = size_t(2 * j) * size_t(size), row1 = row0 + size_t(size);
-      const size_t i0 = size_t(2 * i), i1 = i0 + 1;
+      const size_t row0 = 2 * size_t(j) * size_t(size), row1 = row0 + size_t(size);
+      const size_t i0 = 2 * size_t(i), i1 = i0 + 1;
       smaller[size_t(j) * size_t(half) + size_t(i)] =
           0.25f * (face[row0 + i0] + face[row0 + i1] + face[row1 + i0] + face[row1 + i1]);
     }

@@ -232,6 +232,7 @@ void renderEnvironmentReflection(RenderContext& context, const FrameRequest& req
 
 void EnvironmentProbeTechnique::prepareScene(Scene& scene, const ParameterSet& parameters) const {
   const Technique& shadows = shadowTechniqueParameter(parameters, name());
+  addMirrorFloor(scene, parameters, name());
   shadows.prepareScene(scene, shadows.parse());
 }
 

@@ -202,7 +202,7 @@ void reflectByGeometry(RenderContext& context, const FrameRequest& request, cons
   // Level by level: each reflected view's G-buffer, then its shading.
   std::vector<ReflectionPath> paths{{glm::mat4(1.0f), request.camera.eye, -1, glm::vec4(0.0f), 0}};
   std::vector<uint8_t> stencil = mainStencil;
-  std::vector<std::vector<glm::vec4>> levelColor;  // [level - 1][pixel]
+  std::vector<std::vector<glm::vec4>*> levelColor;  // [level - 1]: each level's shaded view
   for (int level = 1; level <= s.depth; ++level) {
     // The views of this level: every path of the last one, through every
     // mirror it sees (a planar mirror cannot see itself).
@@ -261,19 +261,19 @@ void reflectByGeometry(RenderContext& context, const FrameRequest& request, cons
     rasterizer.finish();
     stencil.assign(gbuffer.stencil().begin(), gbuffer.stencil().end());
 
-    Frame view;
+    Frame& view = context.scratchFrame("planar-reflection-level-" + std::to_string(level));
     frameFromGBuffer(rasterizer, gbuffer, int(request.lights.size()), view);
     shadows.apply(rasterizer, view);
     shadeLambert(rasterizer, gbuffer, request.lights, view);
-    levelColor.push_back(std::move(view.color));
+    levelColor.push_back(&view.color);
   }
 
   // From the deepest level up: a mirror seen at one level shows the next
   // level's reflection with its own shading over it (step 3).
   const int levels = int(levelColor.size());
   for (int level = levels - 1; level >= 1; --level) {
-    std::vector<glm::vec4>& upper = levelColor[size_t(level - 1)];
-    const std::vector<glm::vec4>& deeper = levelColor[size_t(level)];
+    std::vector<glm::vec4>& upper = *levelColor[size_t(level - 1)];
+    const std::vector<glm::vec4>& deeper = *levelColor[size_t(level)];
     for (size_t p = 0; p < pixels; ++p) {
       if (s.stencil.mirrorAt(stencil[p], level) < 0) continue;
       upper[p] = glm::vec4((1.0f - s.opacity) * glm::vec3(deeper[p]) + s.opacity * glm::vec3(upper[p]), 1.0f);
@@ -281,7 +281,7 @@ void reflectByGeometry(RenderContext& context, const FrameRequest& request, cons
   }
   for (size_t p = 0; p < pixels; ++p) {
     if (s.stencil.mirrorAt(mainStencil[p], 0) >= 0 && levels > 0)
-      reflection[p] = glm::vec4(glm::vec3(levelColor[0][p]), 1.0f);
+      reflection[p] = glm::vec4(glm::vec3((*levelColor[0])[p]), 1.0f);
   }
 }
 
@@ -299,7 +299,7 @@ void reflectByCamera(RenderContext& context, const FrameRequest& request, const 
   std::array<uint32_t, 256> count{};
   for (const uint8_t value : mainStencil) ++count[value];
   const int width = request.width;
-  Frame view;
+  Frame& view = context.scratchFrame("planar-reflection-view-" + std::to_string(s.depth));
   for (size_t k = 0; k < s.mirrors.size(); ++k) {
     const uint8_t value = s.stencil.value(0, k);
     if (count[value] == 0) continue;
@@ -335,7 +335,9 @@ void PlanarReflectionTechnique::render(RenderContext& context, const FrameReques
 
   // Step 2: what every mirror pixel reflects.
   const size_t pixels = size_t(request.width) * size_t(request.height);
-  std::vector<glm::vec4> reflection(pixels, glm::vec4(0.0f));
+  std::vector<glm::vec4>& reflection =
+      context.scratchFrame("planar-reflection-result-" + std::to_string(s.depth)).reflection;
+  reflection.assign(pixels, glm::vec4(0.0f));
   if (s.method == Method::Geometry) {
     reflectByGeometry(context, request, s, items, mainStencil, reflection);
   } else {
@@ -344,7 +346,7 @@ void PlanarReflectionTechnique::render(RenderContext& context, const FrameReques
 
   // Step 4 (drawn first here: the pipeline is deferred), then step 3.
   s.shadows->render(context, request, s.shadows->parse(), frame);
-  frame.reflection = std::move(reflection);
+  std::swap(frame.reflection, reflection);  // both keep their memory for the next frame
   frame.mirrorMeshes.clear();
   for (const Mirror& mirror : s.mirrors) frame.mirrorMeshes.push_back(mirror.meshId);
   frame.reflectionDepth = s.depth;
