@@ -344,7 +344,9 @@ void PlanarReflectionTechnique::render(RenderContext& context, const FrameReques
     reflectByCamera(context, request, s, parameters, *this, mainStencil, reflection);
   }
 
-  // Step 4 (drawn first here: the pipeline is deferred), then step 3.
+  // Step 4, the scene as normal: last here, since the reflection passes
+  // reuse the camera's framebuffers (and diff reads its G-buffer). Then
+  // step 3 over the mirror pixels.
   s.shadows->render(context, request, s.shadows->parse(), frame);
   std::swap(frame.reflection, reflection);  // both keep their memory for the next frame
   frame.mirrorMeshes.clear();

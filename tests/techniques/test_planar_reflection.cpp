@@ -274,6 +274,44 @@ TEST(PlanarReflection, MatchesTheTruthOnTheMirrorScene) {
   }
 }
 
+// A mirror of no special orientation: a square tilted about two axes,
+// standing beside the default scene's objects and facing them.
+TEST(PlanarReflection, TiltedMirrorMatchesTheTruth) {
+  Scene scene = makeDefaultScene();
+  Material mirror;
+  mirror.metallicFactor = 1.0f;
+  mirror.roughnessFactor = 0.0f;
+  scene.materials.push_back(mirror);
+  const glm::vec3 n = glm::normalize(glm::vec3(0.35f, 0.4f, 0.85f));
+  const glm::vec3 u = glm::normalize(glm::cross(glm::vec3(0, 1, 0), n)), v = glm::cross(n, u);
+  const glm::vec3 centre(-1.0f, 2.0f, -5.0f);
+  MeshInstance quad;
+  quad.name = "tilted_mirror";
+  quad.materialIndex = int(scene.materials.size()) - 1;
+  for (const glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)})
+    quad.positions.push_back(centre + 3.0f * c.x * u + 1.8f * c.y * v);
+  quad.normals.assign(4, n);
+  quad.indices = {0, 1, 2, 0, 2, 3};
+  quad.updateBounds();
+  scene.meshes.push_back(quad);
+  scene.updateBounds();
+  const FrameRequest request = test::smallRequest(scene, 240, 135);
+  const truth::GroundTruth groundTruth(scene);
+  for (const char* method : {"method=geometry", "method=camera"}) {
+    const Frame frame = renderReflection(request, {method, "shadows=raytraced-shadow"});
+    truth::TruthOptions options;
+    options.reflections = true;
+    options.mirrorMeshes = frame.mirrorMeshes;
+    options.mirrorOpacity = frame.mirrorOpacity;
+    const truth::TruthFrame truth = groundTruth.compute(frame, request.camera, request.lights, options);
+    const auto error = report::reflectionErrorOf(frame, truth);
+    ASSERT_TRUE(error.has_value());
+    EXPECT_GT(error->mirrorPixels, 800) << method;
+    EXPECT_LT(error->rms, 0.005) << method;
+    EXPECT_LE(error->overPercent(), 0.2) << method;
+  }
+}
+
 TEST(PlanarReflection, DepthOneShowsAMirrorInAMirrorUnreflected) {
   // The wall sees the floor tile: at depth 1 the tile shows its own shading
   // there, at depth 2 its reflection, so the two differ on those pixels only.
