@@ -119,11 +119,7 @@ report::DiffView DiffSession::run(const Technique& technique, const std::vector<
     options.crossingsLight = flags_.judgeLight;
     options.lightRadius = lightRadius_;
     options.areaSamples = flags_.areaSamples;
-    // The reflection techniques' mirrors, traced as deep as they go.
-    options.reflections = reflections;
-    options.mirrorMeshes = mirrors;
-    options.reflectionBounces = std::max(1, frame.reflectionDepth);
-    options.mirrorOpacity = frame.mirrorOpacity;
+    truth::traceReflectionsOf(frame, options);  // the reflection techniques' mirrors, as deep as they go
     truthLightRadius_ = lightRadius_;
     truthReflections_ = reflections;
     truthMirrors_ = mirrors;

@@ -124,6 +124,13 @@ uint16_t saturate16(size_t n) { return uint16_t(std::min<size_t>(n, 0xffff)); }
 
 }  // namespace
 
+void traceReflectionsOf(const Frame& frame, TruthOptions& options) {
+  options.reflections = !frame.reflection.empty();
+  options.mirrorMeshes = options.reflections ? frame.mirrorMeshes : std::vector<int32_t>{};
+  options.reflectionBounces = std::max(1, frame.reflectionDepth);
+  options.mirrorOpacity = frame.mirrorOpacity;
+}
+
 struct GroundTruth::Impl {
   explicit Impl(const Scene& scene) : scene(scene), embree(scene) {}
   const Scene& scene;
@@ -139,7 +146,7 @@ namespace {
 // hit with bounces left shows its own reflection under its shading.
 glm::vec3 mirrorRadiance(const Scene& scene, const EmbreeScene& embree, std::span<const Light> lights,
                          const TruthOptions& options, glm::vec3 org, glm::vec3 dir, RayOrigin origin, int bounces,
-                         uint64_t& rays) {
+                         std::vector<float>& visibility, uint64_t& rays) {
   const ShadingOptions shading;
   const RayHit hit = embree.closest(org, dir, 0.0f, kInfinity, RaySemantics::Camera, origin);
   ++rays;
@@ -164,7 +171,7 @@ glm::vec3 mirrorRadiance(const Scene& scene, const EmbreeScene& embree, std::spa
   normal = length > 0.0f ? normal / length : face;
   if (!hit.frontFacesRay) normal = -normal;
   const RayOrigin at{hit.mesh, hit.primitive};
-  std::vector<float> visibility(lights.size(), 1.0f);
+  visibility.assign(lights.size(), 1.0f);  // the row's buffer: free again once the color is made
   for (size_t l = 0; l < lights.size(); ++l) {
     const LightRay ray = centreRay(lights[l], q);
     if (!ray.valid) continue;
@@ -176,7 +183,8 @@ glm::vec3 mirrorRadiance(const Scene& scene, const EmbreeScene& embree, std::spa
                       options.mirrorMeshes.end();
   if (mirror && bounces > 1) {
     const glm::vec3 next = dir - 2.0f * glm::dot(dir, face) * face;
-    const glm::vec3 seen = mirrorRadiance(scene, embree, lights, options, q, next, at, bounces - 1, rays);
+    const glm::vec3 seen =
+        mirrorRadiance(scene, embree, lights, options, q, next, at, bounces - 1, visibility, rays);
     color = (1.0f - options.mirrorOpacity) * seen + options.mirrorOpacity * color;
   }
   return color;
@@ -225,7 +233,8 @@ TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::s
       options.crossings && options.crossingsLight >= 0 && options.crossingsLight < lightCount;
   truth.crossingsLight = countCrossings ? options.crossingsLight : -1;
 
-  auto tracePixel = [&](int x, int y, std::vector<RayHit>& hits, uint64_t& rays) {
+  auto tracePixel = [&](int x, int y, std::vector<RayHit>& hits, std::vector<float>& mirrorVisibility,
+                        uint64_t& rays) {
     const size_t p = size_t(y) * size_t(width) + size_t(x);
 
     // Primary cross-check: Embree's first camera hit against the G-buffer's
@@ -308,7 +317,7 @@ TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::s
       ++rays;
       if (hit.mesh >= 0) truth.reflectionHit[p] = glm::vec4(pWorld + hit.t * mirror, float(hit.mesh));
       const glm::vec3 color = mirrorRadiance(impl_->scene, embree, lights, options, pWorld, mirror, origin,
-                                             options.reflectionBounces, rays);
+                                             options.reflectionBounces, mirrorVisibility, rays);
       truth.reflectionColor[p] = glm::vec4(color, 1.0f);
     }
 
@@ -330,8 +339,9 @@ TruthFrame GroundTruth::compute(const Frame& frame, const Camera& camera, std::s
   raster::WorkerPool pool(options.threads);
   pool.parallelFor(size_t(height), [&](size_t row) {
     std::vector<RayHit> hits;
+    std::vector<float> mirrorVisibility;
     uint64_t rays = 0;
-    for (int x = 0; x < width; ++x) tracePixel(x, int(row), hits, rays);
+    for (int x = 0; x < width; ++x) tracePixel(x, int(row), hits, mirrorVisibility, rays);
     raysPerRow[row] = rays;
   });
   for (const uint64_t rays : raysPerRow) truth.raysCast += rays;

@@ -71,6 +71,11 @@ struct TruthOptions {
   int threads = 0;            // 0: one per core (raster::WorkerPool)
 };
 
+// Sets `options` to trace the reflections a reflection technique drew in
+// `frame`: its mirrors, as many bounces as it followed, its mirror opacity;
+// reflections off for a frame without any (Frame::reflection empty).
+void traceReflectionsOf(const Frame& frame, TruthOptions& options);
+
 // Per-pixel truth, row 0 at the top, same size as the frame it was made for.
 struct TruthFrame {
   int width = 0, height = 0, lightCount = 0;

@@ -224,8 +224,7 @@ TEST(PlanarReflection, UserClipPlaneRemovesWhatLiesBehindTheMirror) {
   for (const char* method : {"method=geometry", "method=camera"}) {
     const Frame frame = renderReflection(request, {method, "shadows=raytraced-shadow"});
     truth::TruthOptions options;
-    options.reflections = true;
-    options.mirrorMeshes = frame.mirrorMeshes;
+    truth::traceReflectionsOf(frame, options);
     const truth::TruthFrame truth = groundTruth.compute(frame, request.camera, request.lights, options);
     // Pure red (the straddling box) and magenta (the box behind) are the
     // only surfaces without green.
@@ -260,10 +259,7 @@ TEST(PlanarReflection, MatchesTheTruthOnTheMirrorScene) {
     for (const char* method : {"method=geometry", "method=camera"}) {
       const Frame frame = renderReflection(request, {method, depth, "shadows=raytraced-shadow"});
       truth::TruthOptions options;
-      options.reflections = true;
-      options.mirrorMeshes = frame.mirrorMeshes;
-      options.reflectionBounces = frame.reflectionDepth;
-      options.mirrorOpacity = frame.mirrorOpacity;
+      truth::traceReflectionsOf(frame, options);
       const truth::TruthFrame truth = groundTruth.compute(frame, request.camera, request.lights, options);
       const auto error = report::reflectionErrorOf(frame, truth);
       ASSERT_TRUE(error.has_value());
@@ -300,9 +296,7 @@ TEST(PlanarReflection, TiltedMirrorMatchesTheTruth) {
   for (const char* method : {"method=geometry", "method=camera"}) {
     const Frame frame = renderReflection(request, {method, "shadows=raytraced-shadow"});
     truth::TruthOptions options;
-    options.reflections = true;
-    options.mirrorMeshes = frame.mirrorMeshes;
-    options.mirrorOpacity = frame.mirrorOpacity;
+    truth::traceReflectionsOf(frame, options);
     const truth::TruthFrame truth = groundTruth.compute(frame, request.camera, request.lights, options);
     const auto error = report::reflectionErrorOf(frame, truth);
     ASSERT_TRUE(error.has_value());

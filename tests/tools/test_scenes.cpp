@@ -130,9 +130,7 @@ TEST(ReflectionScenes, Zdm2MirrorFloorMatchesTheTruth) {
   for (const char* method : {"method=geometry", "method=camera"}) {
     const Frame frame = technique->render(context, request, technique->parse({method, "shadows=raytraced-shadow"}));
     truth::TruthOptions options;
-    options.reflections = true;
-    options.mirrorMeshes = frame.mirrorMeshes;
-    options.mirrorOpacity = frame.mirrorOpacity;
+    truth::traceReflectionsOf(frame, options);
     const truth::TruthFrame truth = groundTruth.compute(frame, request.camera, request.lights, options);
     const auto error = report::reflectionErrorOf(frame, truth);
     ASSERT_TRUE(error.has_value()) << method;
