@@ -30,11 +30,13 @@ namespace {
 // Work is cut into pieces of fixed size; results never depend on the size.
 constexpr uint32_t kVerticesPerTask = 4096;
 constexpr uint32_t kTrianglesPerChunk = 4096;
+// How many binned triangles ahead a tile prefetches.
+constexpr uint32_t kPrefetchAhead = 4;
 
 // One chunk of a draw's triangles through stages 2 to 4.
 struct Chunk {
   uint32_t firstTriangle = 0, triangleCount = 0;
-  std::vector<SetupTriangle> triangles;
+  std::vector<PackedTriangle> triangles;
   std::vector<float> varyings;
   ChunkBins bins;
   RasterStats stats;
@@ -45,6 +47,11 @@ struct DrawWork {
   DrawExecution exec;
   std::vector<VertexOut> vertices;
   std::vector<uint32_t> outcodes;
+  // Vertices inside every clip plane (outcode 0), divided, mapped to the
+  // viewport and snapped once in stage 1; `windowFinite` as toWindow says.
+  std::vector<WindowVertex> windows;
+  std::vector<SnappedVertex> snapped;
+  std::vector<uint8_t> windowFinite;
   uint32_t triangleCount = 0;
   std::vector<Chunk> chunks;  // the first chunkCount are this draw's
   size_t chunkCount = 0;
@@ -52,6 +59,15 @@ struct DrawWork {
 
 uint32_t vertexIndex(const DrawCall& call, size_t corner) {
   return call.indices.empty() ? uint32_t(corner) : call.indices[corner];
+}
+
+void countSetup(SetupResult result, RasterStats& stats) {
+  switch (result) {
+    case SetupResult::Emitted: ++stats.trianglesRasterized; break;
+    case SetupResult::Culled: ++stats.trianglesCulled; break;
+    case SetupResult::Degenerate: ++stats.trianglesDegenerate; break;
+    case SetupResult::Empty: break;
+  }
 }
 
 // Stages 2 and 3 for the triangles of one chunk, then stage 4 for the chunk.
@@ -76,6 +92,17 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, Chunk& chunk) {
       ++chunk.stats.trianglesClippedAway;
       continue;
     }
+    if (clipped == ClipResult::Inside) {
+      // Every corner has outcode 0: its window position is stage 1's.
+      if (!(work.windowFinite[i0] & work.windowFinite[i1] & work.windowFinite[i2])) {
+        ++chunk.stats.trianglesDegenerate;
+        continue;
+      }
+      countSetup(setupTriangle(work.exec.setup, work.snapped[i0], work.snapped[i1], work.snapped[i2], prim,
+                               chunk.triangles, chunk.varyings),
+                 chunk.stats);
+      continue;
+    }
     const VertexOut* corners[kMaxPolygonVertices] = {&a, &b, &c};
     int count = 3;
     if (clipped == ClipResult::Clipped) {
@@ -91,12 +118,9 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, Chunk& chunk) {
     }
     // A clipped polygon is convex: draw it as a fan, which keeps its facing.
     for (int i = 1; i + 1 < count; ++i) {
-      switch (setupTriangle(work.exec.setup, window[0], window[i], window[i + 1], prim, chunk.triangles, chunk.varyings)) {
-        case SetupResult::Emitted: ++chunk.stats.trianglesRasterized; break;
-        case SetupResult::Culled: ++chunk.stats.trianglesCulled; break;
-        case SetupResult::Degenerate: ++chunk.stats.trianglesDegenerate; break;
-        case SetupResult::Empty: break;
-      }
+      countSetup(setupTriangle(work.exec.setup, window[0], window[i], window[i + 1], prim, chunk.triangles,
+                               chunk.varyings),
+                 chunk.stats);
     }
   }
   binChunk(grid, chunk.triangles, chunk.bins);
@@ -199,6 +223,9 @@ void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vecto
     w.triangleCount = uint32_t(corners / 3);
     w.vertices.resize(w.call.vertexCount);
     w.outcodes.resize(w.call.vertexCount);
+    w.windows.resize(w.call.vertexCount);
+    w.snapped.resize(w.call.vertexCount);
+    w.windowFinite.resize(w.call.vertexCount);
     w.chunkCount = (w.triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
     if (w.chunks.size() < w.chunkCount) w.chunks.resize(w.chunkCount);
     for (size_t c = 0; c < w.chunkCount; ++c) {
@@ -227,7 +254,11 @@ void shadeAllVertices(WorkerPool& pool, std::span<DrawWork> draws) {
     DrawWork& w = draws[tasks[t].draw];
     const uint32_t begin = tasks[t].index, end = std::min(begin + kVerticesPerTask, w.call.vertexCount);
     shadeVertices(w.call, begin, end, w.vertices);
-    for (uint32_t i = begin; i < end; ++i) w.outcodes[i] = vertexOutcode(w.exec.setup.clip, w.vertices[i]);
+    for (uint32_t i = begin; i < end; ++i) {
+      w.outcodes[i] = vertexOutcode(w.exec.setup.clip, w.vertices[i]);
+      w.windowFinite[i] = w.outcodes[i] == 0 && toWindow(w.exec.setup.clip, w.vertices[i], w.windows[i]);
+      if (w.windowFinite[i]) w.snapped[i] = snapToFixedPoint(w.windows[i]);
+    }
   });
 }
 
@@ -261,8 +292,16 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
     const DrawWork& w = draws[d];
     for (size_t c = 0; c < w.chunkCount; ++c) {
       const Chunk& chunk = w.chunks[c];
-      for (uint32_t e = chunk.bins.offsets[size_t(tile)]; e < chunk.bins.offsets[size_t(tile) + 1]; ++e) {
-        const SetupTriangle& t = chunk.triangles[chunk.bins.entries[e]];
+      const uint32_t end = chunk.bins.offsets[size_t(tile) + 1];
+      for (uint32_t e = chunk.bins.offsets[size_t(tile)]; e < end; ++e) {
+        // The triangles of a tile are scattered through the chunk: fetch the
+        // next ones while this one is drawn (measured: README, Performance).
+        if (e + kPrefetchAhead < end) {
+          const PackedTriangle* next = &chunk.triangles[chunk.bins.entries[e + kPrefetchAhead]];
+          __builtin_prefetch(next);
+          __builtin_prefetch(reinterpret_cast<const char*>(next) + sizeof(PackedTriangle) - 1);
+        }
+        const SetupTriangle t = unpack(chunk.triangles[chunk.bins.entries[e]]);
         const float* varyings = chunk.varyings.data() + t.varyingOffset;
         const PixelSnapshot before = traced ? snapshot(fb, px, py) : PixelSnapshot{};
         if (config.referencePath) {

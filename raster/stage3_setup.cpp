@@ -7,10 +7,7 @@ namespace sl::raster {
 
 namespace {
 
-struct FixedVertex {
-  int64_t x, y;  // window position in 1/kSubpixelScale pixels
-  const WindowVertex* window;
-};
+using FixedVertex = SnappedVertex;
 
 // floor(a / b) for b > 0.
 int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
@@ -58,15 +55,54 @@ double minimumResolvableDepthDifference(float maxDepth) {
   return std::ldexp(1.0, k - 24);
 }
 
+SnappedVertex snapToFixedPoint(const WindowVertex& w) {
+  return SnappedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), &w};
+}
+
+SetupTriangle unpack(const PackedTriangle& p) {
+  // Edge i runs from vertex i+1 to vertex i+2:
+  // E(q) = (x1 - x0)(q_y - y0) - (y1 - y0)(q_x - x0), with the sample point
+  // q = (S x + S/2, S y + S/2) of pixel (x, y) expanded into steps and offset.
+  constexpr int64_t S = kSubpixelScale, half = kSubpixelScale / 2;
+  SetupTriangle t;
+  for (int i = 0; i < 3; ++i) {
+    const FixedVertex from{p.x[(i + 1) % 3], p.y[(i + 1) % 3], nullptr};
+    const FixedVertex to{p.x[(i + 2) % 3], p.y[(i + 2) % 3], nullptr};
+    const int64_t dx = to.x - from.x, dy = to.y - from.y;
+    t.stepX[i] = -dy * S;
+    t.stepY[i] = dx * S;
+    t.offset[i] = dx * (half - from.y) - dy * (half - from.x);
+    t.bias[i] = isTopLeft(from, to) ? 0 : 1;
+  }
+  t.area2 = (int64_t(p.x[1]) - p.x[0]) * (int64_t(p.y[2]) - p.y[0]) -
+            (int64_t(p.y[1]) - p.y[0]) * (int64_t(p.x[2]) - p.x[0]);
+  t.minX = p.minX;
+  t.minY = p.minY;
+  t.maxX = p.maxX;
+  t.maxY = p.maxY;
+  t.depthAtV0 = p.depthAtV0;
+  t.dDepthDx = p.dDepthDx;
+  t.dDepthDy = p.dDepthDy;
+  t.x0 = double(p.x[0]) / S;
+  t.y0 = double(p.y[0]) / S;
+  for (int i = 0; i < 3; ++i) t.invW[i] = p.invW[i];
+  t.varyingOffset = p.varyingOffset;
+  t.primitiveId = p.primitiveId;
+  t.frontFacing = p.frontFacing;
+  return t;
+}
+
 SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const WindowVertex& b,
                           const WindowVertex& c, uint32_t primitiveId,
-                          std::vector<SetupTriangle>& triangles, std::vector<float>& varyings) {
-  // Snap to fixed point, once, round to nearest. Positions are inside the
-  // guard band (stage2), so they fit the budget asserted in conventions.h.
-  auto snap = [](const WindowVertex& w) {
-    return FixedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), &w};
-  };
-  FixedVertex v[3] = {snap(a), snap(b), snap(c)};
+                          std::vector<PackedTriangle>& triangles, std::vector<float>& varyings) {
+  return setupTriangle(ctx, snapToFixedPoint(a), snapToFixedPoint(b), snapToFixedPoint(c), primitiveId, triangles,
+                       varyings);
+}
+
+SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const SnappedVertex& b,
+                          const SnappedVertex& c, uint32_t primitiveId,
+                          std::vector<PackedTriangle>& triangles, std::vector<float>& varyings) {
+  FixedVertex v[3] = {a, b, c};
 
   // Facing: GL's area (equation 14.8) is computed with y up; with y down the
   // sign flips, so a counter-clockwise triangle on screen has negative area2.
@@ -96,7 +132,7 @@ SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const 
   std::rotate(v, v + first, v + 3);
 
   // Bounding box of covered pixel centres, within the viewport.
-  SetupTriangle t;
+  PackedTriangle t;
   coveredPixelRange(std::min({v[0].x, v[1].x, v[2].x}), std::max({v[0].x, v[1].x, v[2].x}), t.minX, t.maxX);
   coveredPixelRange(std::min({v[0].y, v[1].y, v[2].y}), std::max({v[0].y, v[1].y, v[2].y}), t.minY, t.maxY);
   t.minX = std::max(t.minX, ctx.boundsMinX);
@@ -104,24 +140,14 @@ SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const 
   t.maxX = std::min(t.maxX, ctx.boundsMaxX);
   t.maxY = std::min(t.maxY, ctx.boundsMaxY);
   if (t.minX > t.maxX || t.minY > t.maxY) return SetupResult::Empty;
-
-  // Edge i runs from vertex i+1 to vertex i+2:
-  // E(p) = (x1 - x0)(p_y - y0) - (y1 - y0)(p_x - x0), with the sample point
-  // p = (S x + S/2, S y + S/2) of pixel (x, y) expanded into steps and offset.
-  constexpr int64_t S = kSubpixelScale, half = kSubpixelScale / 2;
   for (int i = 0; i < 3; ++i) {
-    const FixedVertex& from = v[(i + 1) % 3];
-    const FixedVertex& to = v[(i + 2) % 3];
-    const int64_t dx = to.x - from.x, dy = to.y - from.y;
-    t.stepX[i] = -dy * S;
-    t.stepY[i] = dx * S;
-    t.offset[i] = dx * (half - from.y) - dy * (half - from.x);
-    t.bias[i] = isTopLeft(from, to) ? 0 : 1;
+    t.x[i] = int32_t(v[i].x);
+    t.y[i] = int32_t(v[i].y);
   }
-  t.area2 = area2;
 
   // Depth plane through the snapped vertices (window depth is affine in
   // window space, GL 4.5 §14.6.1 equation 14.10).
+  constexpr int64_t S = kSubpixelScale;
   const double x0 = double(v[0].x) / S, y0 = double(v[0].y) / S;
   const double ux = double(v[1].x) / S - x0, uy = double(v[1].y) / S - y0;
   const double wx = double(v[2].x) / S - x0, wy = double(v[2].y) / S - y0;
@@ -130,8 +156,6 @@ SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const 
   const double det = ux * wy - uy * wx;
   t.dDepthDx = (uz * wy - uy * wz) / det;
   t.dDepthDy = (ux * wz - uz * wx) / det;
-  t.x0 = x0;
-  t.y0 = y0;
   t.depthAtV0 = z0;
 
   // Polygon offset (GL 4.5 §14.6.5): o = m * factor + r * units, with the

@@ -36,6 +36,27 @@ struct SetupTriangle {
   bool frontFacing;
 };
 
+// What setup stores of a triangle until its tiles draw it: the snapped
+// vertices instead of the edge functions made from them, about half of
+// SetupTriangle's size. A scene of a million small triangles writes and
+// reads every one once, so this size is the pass's memory traffic.
+struct PackedTriangle {
+  // Snapped vertices (1/kSubpixelScale pixels), oriented so that the edge
+  // functions are positive inside and rotated so that vertex 0 has the
+  // smallest (y, x).
+  int32_t x[3], y[3];
+  int32_t minX, minY, maxX, maxY;  // as SetupTriangle
+  double depthAtV0, dDepthDx, dDepthDy;
+  float invW[3];
+  uint32_t varyingOffset;
+  uint32_t primitiveId;
+  bool frontFacing;
+};
+
+// The edge functions, bias and depth plane origin rebuilt from the vertices,
+// exactly as setup computes them.
+SetupTriangle unpack(const PackedTriangle& packed);
+
 struct SetupContext {
   ClipContext clip;
   CullState cull;
@@ -49,11 +70,25 @@ SetupContext makeSetupContext(const RenderState& state, int varyingCount, int fb
 
 enum class SetupResult { Emitted, Culled, Degenerate, Empty };
 
+// A window vertex snapped to fixed point, once, round to nearest: x and y
+// in 1/kSubpixelScale pixels. Positions are inside the guard band (stage2),
+// so they fit the budget asserted in conventions.h.
+struct SnappedVertex {
+  int64_t x = 0, y = 0;
+  const WindowVertex* window = nullptr;
+};
+SnappedVertex snapToFixedPoint(const WindowVertex& w);
+
 // Sets up one triangle. When it is emitted, appends it to `triangles` and its
 // vertices' varyings to `varyings`.
 SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const WindowVertex& b,
                           const WindowVertex& c, uint32_t primitiveId,
-                          std::vector<SetupTriangle>& triangles, std::vector<float>& varyings);
+                          std::vector<PackedTriangle>& triangles, std::vector<float>& varyings);
+// The same from vertices already snapped (a vertex shared by several
+// unclipped triangles is transformed and snapped once, in stage 1's order).
+SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const SnappedVertex& b,
+                          const SnappedVertex& c, uint32_t primitiveId,
+                          std::vector<PackedTriangle>& triangles, std::vector<float>& varyings);
 
 // The minimum resolvable difference r of a float32 depth buffer for a
 // primitive whose largest depth is maxDepth (GL 4.5 §14.6.5): 2^(e - 23)

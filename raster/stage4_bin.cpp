@@ -12,17 +12,17 @@ TileGrid makeTileGrid(int width, int height, int tileSize) {
   return grid;
 }
 
-void binChunk(const TileGrid& grid, const std::vector<SetupTriangle>& triangles, ChunkBins& bins) {
+void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles, ChunkBins& bins) {
   const int tiles = grid.tileCount();
   bins.offsets.assign(size_t(tiles) + 1, 0);
-  auto forEachTile = [&](const SetupTriangle& t, auto&& visit) {
+  auto forEachTile = [&](const PackedTriangle& t, auto&& visit) {
     const int tx0 = t.minX / grid.tileSize, tx1 = t.maxX / grid.tileSize;
     const int ty0 = t.minY / grid.tileSize, ty1 = t.maxY / grid.tileSize;
     for (int ty = ty0; ty <= ty1; ++ty)
       for (int tx = tx0; tx <= tx1; ++tx) visit(ty * grid.tilesX + tx);
   };
   // Count, prefix-sum, then fill in triangle order: a stable counting sort.
-  for (const SetupTriangle& t : triangles) forEachTile(t, [&](int tile) { ++bins.offsets[size_t(tile) + 1]; });
+  for (const PackedTriangle& t : triangles) forEachTile(t, [&](int tile) { ++bins.offsets[size_t(tile) + 1]; });
   for (int i = 0; i < tiles; ++i) bins.offsets[size_t(i) + 1] += bins.offsets[size_t(i)];
   bins.entries.resize(bins.offsets.back());
   std::vector<uint32_t> cursor(bins.offsets.begin(), bins.offsets.end() - 1);

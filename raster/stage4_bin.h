@@ -28,6 +28,6 @@ struct ChunkBins {
   std::vector<uint32_t> entries;
 };
 
-void binChunk(const TileGrid& grid, const std::vector<SetupTriangle>& triangles, ChunkBins& bins);
+void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles, ChunkBins& bins);
 
 }  // namespace sl::raster

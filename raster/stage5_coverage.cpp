@@ -137,13 +137,40 @@ namespace {
 int64_t ceilDiv(int64_t a, int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
 int64_t floorDivPositive(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-// The covered pixels of row y within [xa, xb], exactly: each edge function
-// is affine in x, so "E_i(x) - bias_i >= 0" is a half-line of x found by one
-// integer division, and the span is the intersection of the three.
-bool coveredSpan(const SetupTriangle& t, int xa, int xb, int y, int& first, int& last) {
+// Biased edge function i at pixel (x, y): the centre is inside edge i when
+// it is >= 0.
+int64_t biasedEdge(const SetupTriangle& t, int i, int x, int y) {
+  return t.stepX[i] * x + t.stepY[i] * y + t.offset[i] - t.bias[i];
+}
+
+// Rows are classified in bands of this many (hierarchical rejection): an
+// edge function is affine, so over a rectangle of pixel centres its extremes
+// are at the corners. A band outside one edge is skipped whole; an edge that
+// is non-negative at all four corners holds for every pixel of the band and
+// is not evaluated in its rows.
+constexpr int kBandRows = 8;
+// Bit i set: edge i may exclude pixels of the band [xa, xb] x [ya, yb].
+// Returns false when one edge excludes them all.
+bool classifyBand(const SetupTriangle& t, int xa, int xb, int ya, int yb, unsigned& partialEdges) {
+  partialEdges = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t c00 = biasedEdge(t, i, xa, ya), c10 = biasedEdge(t, i, xb, ya);
+    const int64_t c01 = biasedEdge(t, i, xa, yb), c11 = biasedEdge(t, i, xb, yb);
+    if (std::max({c00, c10, c01, c11}) < 0) return false;
+    if (std::min({c00, c10, c01, c11}) < 0) partialEdges |= 1u << i;
+  }
+  return true;
+}
+
+// The covered pixels of row y within [xa, xb], exactly, testing only the
+// edges in partialEdges: each edge function is affine in x, so
+// "E_i(x) - bias_i >= 0" is a half-line of x found by one integer division,
+// and the span is the intersection of the half-lines.
+bool coveredSpan(const SetupTriangle& t, int xa, int xb, int y, unsigned partialEdges, int& first, int& last) {
   int64_t lo = xa, hi = xb;
   for (int i = 0; i < 3; ++i) {
-    const int64_t base = t.stepX[i] * xa + t.stepY[i] * y + t.offset[i] - t.bias[i];
+    if (!(partialEdges & (1u << i))) continue;
+    const int64_t base = biasedEdge(t, i, xa, y);
     const int64_t step = t.stepX[i];
     if (step == 0) {
       if (base < 0) return false;
@@ -174,6 +201,44 @@ void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first,
   stats.fragmentsPassed += passed;
 }
 
+// Fragments without a shader to run and with the stencil test on (the
+// stencil passes of shadow volumes and mirrors): processFragment's stencil
+// test, depth test, stencil update and depth write, in the same order, over a
+// span, without the per-pixel edge values only a shader's varyings need.
+void stencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, bool depthOn,
+                 Framebuffer& fb, RasterStats& stats) {
+  const DepthState& depthState = draw.call->state.depth;
+  const StencilFace& face = t.frontFacing ? draw.call->state.stencil.front : draw.call->state.stencil.back;
+  const size_t rowStart = fb.pixelIndex(0, y);
+  uint8_t* stencilRow = fb.stencil().data() + rowStart;
+  float* depthRow = depthOn ? fb.depth().data() + rowStart : nullptr;
+  const double row = rowDepth(t, y);
+  uint64_t passed = 0, writes = 0;
+  for (int x = first; x <= last; ++x) {
+    const uint8_t stored = stencilRow[x];
+    if (!stencilTest(face, stored)) {
+      const uint8_t updated = applyStencilOp(face.stencilFail, face, stored);
+      writes += updated != stored;
+      stencilRow[x] = updated;
+      continue;
+    }
+    bool depthPass = true;
+    float depth = 0.0f;
+    if (depthOn) {
+      depth = clampDepth(draw, row + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
+      depthPass = compare<float>(depthState.func, depth, depthRow[x]);
+    }
+    const uint8_t updated = applyStencilOp(depthPass ? face.depthPass : face.depthFail, face, stored);
+    writes += updated != stored;
+    stencilRow[x] = updated;
+    if (!depthPass) continue;
+    if (depthOn && depthState.writeMask) depthRow[x] = depth;
+    ++passed;
+  }
+  stats.fragmentsPassed += passed;
+  stats.stencilWrites += writes;
+}
+
 using DepthOnlySpanFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, bool, float*, RasterStats&);
 
 DepthOnlySpanFn depthOnlySpanFor(CompareFunc func) {
@@ -202,18 +267,35 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
   const DepthOnlySpanFn depthOnly =
       !runsShader && !stencilOn && depthOn ? depthOnlySpanFor(call.state.depth.func) : nullptr;
-  for (int y = ya; y <= yb; ++y) {
-    int first = 0, last = -1;
-    if (!coveredSpan(t, xa, xb, y, first, last)) continue;
+  auto span = [&](int y, int first, int last) {
     stats.fragmentsCovered += uint64_t(last - first + 1);
     if (depthOnly) {
       depthOnly(draw, t, first, last, y, call.state.depth.writeMask, fb.depth().data() + fb.pixelIndex(0, y), stats);
-      continue;
+    } else if (!runsShader && stencilOn) {
+      stencilSpan(draw, t, first, last, y, depthOn, fb, stats);
+    } else {
+      for (int x = first; x <= last; ++x) {
+        Fragment f{x, y, {}};
+        for (int i = 0; i < 3; ++i) f.edge[i] = t.stepX[i] * x + t.stepY[i] * y + t.offset[i];
+        processFragment(draw, t, triangleVaryings, f, fb, stats);
+      }
     }
-    for (int x = first; x <= last; ++x) {
-      Fragment f{x, y, {}};
-      for (int i = 0; i < 3; ++i) f.edge[i] = t.stepX[i] * x + t.stepY[i] * y + t.offset[i];
-      processFragment(draw, t, triangleVaryings, f, fb, stats);
+  };
+  if (yb - ya < kBandRows && xb - xa < kBandRows) {
+    // A small triangle: classifying its one band would cost more than it saves.
+    for (int y = ya; y <= yb; ++y) {
+      int first = xa, last = xb;
+      if (coveredSpan(t, xa, xb, y, 7u, first, last)) span(y, first, last);
+    }
+    return;
+  }
+  for (int bandY = ya; bandY <= yb; bandY += kBandRows) {
+    const int bandEnd = std::min(yb, bandY + kBandRows - 1);
+    unsigned partialEdges = 0;
+    if (!classifyBand(t, xa, xb, bandY, bandEnd, partialEdges)) continue;
+    for (int y = bandY; y <= bandEnd; ++y) {
+      int first = xa, last = xb;
+      if (!partialEdges || coveredSpan(t, xa, xb, y, partialEdges, first, last)) span(y, first, last);
     }
   }
 }

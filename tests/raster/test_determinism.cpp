@@ -81,6 +81,22 @@ std::vector<SceneDraw> buildScene() {
   draws[5].state.depth = {true, CompareFunc::GreaterEqual, true, true};
   draws[5].depthOnly = true;
   draws[5].geometry = randomTriangles(300);
+  // 7 and 8: stencil without a shader, as shadow volumes' stencil pass (the
+  // fast path's stencil span loop): z-fail with separate faces, depth writes
+  // off and depth clamp; then a stencil-tested pass that writes depth.
+  draws.resize(8);
+  draws[6].state.depth = {true, CompareFunc::Less, false, true};
+  draws[6].state.stencil.enabled = true;
+  draws[6].state.stencil.back.depthFail = StencilOp::IncrWrap;
+  draws[6].state.stencil.front.depthFail = StencilOp::DecrWrap;
+  draws[6].depthOnly = true;
+  draws[6].geometry = randomTriangles(500);
+  draws[7].state.depth = {true, CompareFunc::LessEqual, true, false};
+  draws[7].state.stencil.enabled = true;
+  draws[7].state.stencil.front = {CompareFunc::Less, 0x41, 0x7F, 0xF0, StencilOp::Invert, StencilOp::Decr, StencilOp::Replace};
+  draws[7].state.stencil.back = {CompareFunc::NotEqual, 0x40, 0xFF, 0xFF, StencilOp::Incr, StencilOp::Zero, StencilOp::IncrWrap};
+  draws[7].depthOnly = true;
+  draws[7].geometry = randomTriangles(300);
   return draws;
 }
 
