@@ -353,9 +353,14 @@ void Rasterizer::clear(Framebuffer& target, const ClearValues& values) {
   impl_->pool.parallelFor(size_t(target.height()), [&](size_t row) {
     const int y = int(row);
     const size_t begin = target.pixelIndex(0, y), end = begin + size_t(width);
+    const bool wholeColor = values.colorMask[0] && values.colorMask[1] && values.colorMask[2] && values.colorMask[3];
     if (values.clearColor) {
       for (int t = 0; t < target.colorTargetCount(); ++t) {
         auto& plane = target.color(t);
+        if (wholeColor) {
+          std::fill(plane.begin() + long(begin), plane.begin() + long(end), values.color);
+          continue;
+        }
         for (size_t i = begin; i < end; ++i)
           for (int c = 0; c < 4; ++c)
             if (values.colorMask[c]) plane[i][c] = values.color[c];

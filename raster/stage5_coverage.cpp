@@ -282,10 +282,19 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
     }
   };
   if (yb - ya < kBandRows && xb - xa < kBandRows) {
-    // A small triangle: classifying its one band would cost more than it saves.
+    // A small triangle: its rows are found by stepping the edge functions
+    // across them, cheaper than classifying its one band and dividing.
     for (int y = ya; y <= yb; ++y) {
-      int first = xa, last = xb;
-      if (coveredSpan(t, xa, xb, y, 7u, first, last)) span(y, first, last);
+      int64_t e[3];
+      for (int i = 0; i < 3; ++i) e[i] = biasedEdge(t, i, xa, y);
+      int first = xb + 1, last = xa - 1;
+      for (int x = xa; x <= xb; ++x) {
+        const bool covered = (e[0] | e[1] | e[2]) >= 0;
+        first = covered && first > xb ? x : first;
+        last = covered ? x : last;
+        for (int i = 0; i < 3; ++i) e[i] += t.stepX[i];
+      }
+      if (first <= last) span(y, first, last);
     }
     return;
   }
