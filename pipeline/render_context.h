@@ -5,6 +5,7 @@
 // faults of a fresh 1920x1080 G-buffer cost more than drawing into it.
 #pragma once
 
+#include <any>
 #include <map>
 #include <memory>
 #include <string>
@@ -50,8 +51,20 @@ struct RenderContext {
   // than filling it. Its contents are whatever the last user left.
   Frame& scratchFrame(std::string_view role);
 
+  // Any other value a technique keeps under `role` from one frame to the
+  // next (a light's depth maps), for the same reason: default-constructed
+  // the first time, then whatever the last user left. A role holds one type
+  // (another throws std::bad_any_cast).
+  template <typename T>
+  T& scratch(std::string_view role) {
+    auto it = scratch_.find(role);
+    if (it == scratch_.end()) it = scratch_.emplace(std::string(role), std::make_any<T>()).first;
+    return std::any_cast<T&>(it->second);
+  }
+
  private:
   std::map<std::string, Frame, std::less<>> scratchFrames_;
+  std::map<std::string, std::any, std::less<>> scratch_;
 };
 
 }  // namespace sl

@@ -142,8 +142,8 @@ void CubeShadowMapTechnique::render(RenderContext& context, const FrameRequest& 
   const DepthBias bias = depthBiasFrom(parameters);
   const Scene& scene = *request.scene;
   const std::vector<DrawItem> items = makeDrawList(scene);
-  CubeDepthMap cube;
-  LightDepthMap map;
+  CubeDepthMap& cube = context.scratch<CubeDepthMap>("cube-shadow-map");
+  LightDepthMap& map = context.scratch<LightDepthMap>("cube-shadow-map/2d");
   renderShadowedFrame(
       context, request, items,
       [&](const Light& light) -> ReceiverTest {

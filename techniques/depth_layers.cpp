@@ -34,7 +34,7 @@ void renderDepthLayerShadows(RenderContext& context, const FrameRequest& request
   const Scene& scene = *request.scene;
   const std::vector<DrawItem> items = makeDrawList(scene);
   const int size = settings.size;
-  DepthLayers layers;
+  DepthLayers& layers = context.scratch<DepthLayers>("depth-layers");
   LayerThreshold threshold;
   renderShadowedFrame(
       context, request, items,

@@ -266,7 +266,13 @@ void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items
 
   map.size = size;
   map.view = view;
-  map.depth.assign(target.depth().begin(), target.depth().end());
+  // The map takes the framebuffer's plane and leaves it its own old one of
+  // the same size, cleared at the next pass: no copy, no fresh pages.
+  if (map.depth.size() == target.depth().size()) {
+    map.depth.swap(target.depth());
+  } else {
+    map.depth.assign(target.depth().begin(), target.depth().end());
+  }
   if (recordCasters) {
     const auto& ids = target.color(0);
     map.caster.resize(ids.size());
@@ -395,7 +401,7 @@ ReceiverTest lightDepthMapTest(RenderContext& context, std::span<const DrawItem>
 void renderWithLightDepthMaps(RenderContext& context, const FrameRequest& request, int size, const DepthBias& bias,
                               const MapComparison& compare, Frame& frame) {
   const std::vector<DrawItem> items = makeDrawList(*request.scene);
-  LightDepthMap map;
+  LightDepthMap& map = context.scratch<LightDepthMap>("light-depth-map");
   renderShadowedFrame(
       context, request, items,
       [&](const Light& light) {

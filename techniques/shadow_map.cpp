@@ -74,7 +74,7 @@ void ShadowMapTechnique::render(RenderContext& context, const FrameRequest& requ
   const MapTest test = mapTestParameters(parameters);
   const bool fitCamera = fitsCamera(parameters);
   const std::vector<DrawItem> items = makeDrawList(*request.scene);
-  LightDepthMap map;
+  LightDepthMap& map = context.scratch<LightDepthMap>("shadow-map");
   renderShadowedFrame(
       context, request, items,
       [&](const Light& light) -> ReceiverTest {
