@@ -158,11 +158,13 @@ void frameFromGBuffer(raster::Rasterizer& rasterizer, const raster::Framebuffer&
   frame.height = gbuffer.height();
   frame.lightCount = lightCount;
   const size_t pixels = size_t(frame.width) * size_t(frame.height);
+  // Sized here, filled row by row on the workers below: copied on one
+  // thread, these planes were the serial part of a camera pass.
   frame.color.resize(pixels);
-  frame.depth.assign(gbuffer.depth().begin(), gbuffer.depth().end());
-  frame.stencil.assign(pixels, 0);
+  frame.depth.resize(pixels);
+  frame.stencil.resize(pixels);
   frame.stencilFill.clear();  // a technique with stencil passes fills it
-  frame.visibility.assign(pixels * size_t(lightCount), 1.0f);
+  frame.visibility.resize(pixels * size_t(lightCount));
   frame.shadowCaster.clear();  // a technique that knows its casters fills it
   frame.reflection.clear();    // so do the reflection techniques
   frame.mirrorMeshes.clear();
@@ -176,8 +178,15 @@ void frameFromGBuffer(raster::Rasterizer& rasterizer, const raster::Framebuffer&
   const auto& normal = gbuffer.color(kGBufferNormal);
   const auto& shading = gbuffer.color(kGBufferShading);
   const int width = frame.width;
+  const size_t lights = size_t(lightCount);
   rasterizer.parallelFor(frame.height, [&](int y) {
-    for (size_t p = size_t(y) * size_t(width), end = p + size_t(width); p < end; ++p) {
+    const size_t rowBegin = size_t(y) * size_t(width), rowEnd = rowBegin + size_t(width);
+    std::copy(gbuffer.depth().begin() + long(rowBegin), gbuffer.depth().begin() + long(rowEnd),
+              frame.depth.begin() + long(rowBegin));
+    std::fill(frame.stencil.begin() + long(rowBegin), frame.stencil.begin() + long(rowEnd), uint8_t(0));
+    std::fill(frame.visibility.begin() + long(rowBegin * lights), frame.visibility.begin() + long(rowEnd * lights),
+              1.0f);
+    for (size_t p = rowBegin; p < rowEnd; ++p) {
       const bool covered = position[p].w > 0.0f;
       frame.position[p] = position[p];
       frame.normal[p] = glm::vec4(glm::vec3(normal[p]), covered ? 1.0f : 0.0f);
