@@ -1,6 +1,7 @@
 #include "raster/stage5_coverage.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "raster/stage6_fragment.h"
 
@@ -239,6 +240,63 @@ void stencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, i
   stats.stencilWrites += writes;
 }
 
+// The stencil step of an op that adds to the stored value modulo 256, or
+// nullopt for the other ops: KEEP adds 0, INCR_WRAP and DECR_WRAP add and
+// subtract the face's opValue (GL 4.5 Table 17.2).
+std::optional<uint8_t> wrappingStep(StencilOp op, const StencilFace& face) {
+  switch (op) {
+    case StencilOp::Keep: return uint8_t(0);
+    case StencilOp::IncrWrap: return face.opValue;
+    case StencilOp::DecrWrap: return uint8_t(-int(face.opValue));
+    default: return std::nullopt;
+  }
+}
+
+// Shadow volumes' stencil passes: the stencil test ALWAYS passes, and both
+// depth outcomes wrap the count by a constant (z-pass and z-fail, each face).
+// stencilSpan's result, branch-free: the depth test picks one of two steps,
+// added under the write mask, exactly as applyStencilOp computes it.
+template <CompareFunc Func>
+void wrappingStencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, uint8_t passStep,
+                         uint8_t failStep, uint8_t writeMask, Framebuffer& fb, RasterStats& stats) {
+  const size_t rowStart = fb.pixelIndex(0, y);
+  uint8_t* stencilRow = fb.stencil().data() + rowStart;
+  float* depthRow = fb.depth().data() + rowStart;
+  const bool writeDepth = draw.call->state.depth.writeMask;
+  const double row = rowDepth(t, y);
+  uint64_t passed = 0, writes = 0;
+  for (int x = first; x <= last; ++x) {
+    const float depth = clampDepth(draw, row + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
+    const bool pass = compare<float>(Func, depth, depthRow[x]);
+    const uint8_t stored = stencilRow[x];
+    const uint8_t stepped = uint8_t(stored + (pass ? passStep : failStep));
+    const uint8_t updated = uint8_t((stored & ~writeMask) | (stepped & writeMask));
+    writes += updated != stored;
+    stencilRow[x] = updated;
+    if (pass && writeDepth) depthRow[x] = depth;
+    passed += pass;
+  }
+  stats.fragmentsPassed += passed;
+  stats.stencilWrites += writes;
+}
+
+using WrappingStencilSpanFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, uint8_t, uint8_t,
+                                       uint8_t, Framebuffer&, RasterStats&);
+
+WrappingStencilSpanFn wrappingStencilSpanFor(CompareFunc func) {
+  switch (func) {
+    case CompareFunc::Never: return wrappingStencilSpan<CompareFunc::Never>;
+    case CompareFunc::Less: return wrappingStencilSpan<CompareFunc::Less>;
+    case CompareFunc::Equal: return wrappingStencilSpan<CompareFunc::Equal>;
+    case CompareFunc::LessEqual: return wrappingStencilSpan<CompareFunc::LessEqual>;
+    case CompareFunc::Greater: return wrappingStencilSpan<CompareFunc::Greater>;
+    case CompareFunc::NotEqual: return wrappingStencilSpan<CompareFunc::NotEqual>;
+    case CompareFunc::GreaterEqual: return wrappingStencilSpan<CompareFunc::GreaterEqual>;
+    case CompareFunc::Always: return wrappingStencilSpan<CompareFunc::Always>;
+  }
+  return wrappingStencilSpan<CompareFunc::Always>;
+}
+
 using DepthOnlySpanFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, bool, float*, RasterStats&);
 
 DepthOnlySpanFn depthOnlySpanFor(CompareFunc func) {
@@ -267,10 +325,26 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
   const DepthOnlySpanFn depthOnly =
       !runsShader && !stencilOn && depthOn ? depthOnlySpanFor(call.state.depth.func) : nullptr;
+  // A shader-less stencil pass whose face always passes the stencil test
+  // and wraps by constant steps (shadow volumes) takes the branch-free loop.
+  WrappingStencilSpanFn wrapping = nullptr;
+  uint8_t passStep = 0, failStep = 0, stencilWriteMask = 0;
+  if (!runsShader && stencilOn && depthOn) {
+    const StencilFace& face = t.frontFacing ? call.state.stencil.front : call.state.stencil.back;
+    const std::optional<uint8_t> onPass = wrappingStep(face.depthPass, face), onFail = wrappingStep(face.depthFail, face);
+    if (face.func == CompareFunc::Always && onPass && onFail) {
+      wrapping = wrappingStencilSpanFor(call.state.depth.func);
+      passStep = *onPass;
+      failStep = *onFail;
+      stencilWriteMask = face.writeMask;
+    }
+  }
   auto span = [&](int y, int first, int last) {
     stats.fragmentsCovered += uint64_t(last - first + 1);
     if (depthOnly) {
       depthOnly(draw, t, first, last, y, call.state.depth.writeMask, fb.depth().data() + fb.pixelIndex(0, y), stats);
+    } else if (wrapping) {
+      wrapping(draw, t, first, last, y, passStep, failStep, stencilWriteMask, fb, stats);
     } else if (!runsShader && stencilOn) {
       stencilSpan(draw, t, first, last, y, depthOn, fb, stats);
     } else {
