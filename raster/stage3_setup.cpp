@@ -76,6 +76,7 @@ SetupTriangle unpack(const PackedTriangle& p) {
   }
   t.area2 = (int64_t(p.x[1]) - p.x[0]) * (int64_t(p.y[2]) - p.y[0]) -
             (int64_t(p.y[1]) - p.y[0]) * (int64_t(p.x[2]) - p.x[0]);
+  t.invArea2 = 1.0 / double(t.area2);
   t.minX = p.minX;
   t.minY = p.minY;
   t.maxX = p.maxX;

@@ -24,6 +24,7 @@ struct SetupTriangle {
   // top and left edges, 1 elsewhere).
   int64_t stepX[3], stepY[3], offset[3];
   int64_t area2;  // twice the area in fixed-point units squared, > 0
+  double invArea2;  // 1 / area2, once per triangle rather than per fragment
   int32_t bias[3];
   // Inclusive pixel bounds, already clipped to the viewport and framebuffer.
   int32_t minX, minY, maxX, maxY;

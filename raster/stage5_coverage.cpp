@@ -39,7 +39,7 @@ float fragmentDepth(const DrawExecution& draw, const SetupTriangle& t, int x, in
 // the screen-space barycentrics divided by each vertex's w, renormalised.
 void interpolateVaryings(const DrawExecution& draw, const SetupTriangle& t, const float* vertexVaryings,
                          const Fragment& f, float* out) {
-  const double invArea = 1.0 / double(t.area2);
+  const double invArea = t.invArea2;
   double b[3];
   double sum = 0.0;
   for (int i = 0; i < 3; ++i) {
