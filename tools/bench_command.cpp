@@ -28,8 +28,8 @@ struct BenchFlags {
 };
 
 int runBench(const BenchFlags& flags) {
-  if (flags.pass != "depth" && flags.pass != "lambert") {
-    throw UsageError("--pass: unknown pass '" + flags.pass + "' (depth or lambert)");
+  if (flags.pass != "depth" && flags.pass != "lambert" && flags.pass != "clear") {
+    throw UsageError("--pass: unknown pass '" + flags.pass + "' (depth, lambert or clear)");
   }
   if (flags.frames < 1 || flags.frames > 100000) throw UsageError("--frames must be in [1, 100000]");
   const Technique* technique = nullptr;
@@ -57,15 +57,16 @@ int runBench(const BenchFlags& flags) {
   auto runOnce = [&] {
     if (technique) {
       technique->render(context, request, parameters, frame);
-    } else if (flags.pass == "depth") {
+    } else if (flags.pass == "depth" || flags.pass == "clear") {
       raster::Framebuffer& depthTarget = context.framebuffers.get("depth", {request.width, request.height, 0, true, false});
       rasterizer.clear(depthTarget, {});
-      drawDepthOnly(rasterizer, depthTarget, items, clipFromWorld, depthState);
+      if (flags.pass == "depth") drawDepthOnly(rasterizer, depthTarget, items, clipFromWorld, depthState);
     } else {
       lambert.render(context, request, lambert.parse(), frame);
     }
   };
   runOnce();  // warm-up: page in buffers, start the workers
+  rasterizer.resetStats();
   std::vector<double> ms;
   for (int i = 0; i < flags.frames; ++i) {
     const auto start = std::chrono::steady_clock::now();
@@ -89,6 +90,13 @@ int runBench(const BenchFlags& flags) {
       {"min_ms", sorted.front()},
       {"max_ms", sorted.back()},
   };
+  // The work of one frame (the rasterizer's counters over the timed frames,
+  // divided by their number), so that a sweep can give rates.
+  const raster::RasterStats& stats = rasterizer.stats();
+  const auto perFrame = [&](uint64_t total) { return total / uint64_t(flags.frames); };
+  line["triangles_rasterized"] = perFrame(stats.trianglesRasterized);
+  line["fragments_covered"] = perFrame(stats.fragmentsCovered);
+  line["fragments_passed"] = perFrame(stats.fragmentsPassed);
   // A technique with stencil passes: its fill, from one more frame, untimed
   // (counting every fragment costs a shader per fragment).
   if (technique) {
@@ -111,7 +119,7 @@ Run addBenchCommand(CLI::App& app) {
       "bench", "time one pass, or a technique's whole frame, over K frames and print one JSON line");
   addViewFlags(*command, flags->view);
   CLI::Option* pass =
-      command->add_option("--pass", flags->pass, "depth (depth-only, as a shadow map) or lambert (the unshadowed camera pass)")
+      command->add_option("--pass", flags->pass, "depth (depth-only, as a shadow map), lambert (the unshadowed camera pass) or clear (a depth clear alone: the memory bound)")
           ->capture_default_str();
   command->add_option("--technique", flags->technique,
                       "time a whole frame of this technique (see 'shadowlab techniques') instead of --pass")

@@ -61,6 +61,11 @@ expect_error "debug pixel outside" "$work/debug2.png" render --width 64 --height
 expect_error "debug pixel malformed" "$work/debug2.png" render --width 64 --height 48 --debug-pixel 3 --out "$work/debug2.png"
 expect_ok "bench depth" bench --pass depth --width 128 --height 128 --frames 2
 grep -q '"median_ms"' "$work/stdout" && grep -q '"pass":"depth"' "$work/stdout" && pass || fail "bench prints a JSON line"
+grep -q '"fragments_covered":[1-9]' "$work/stdout" && grep -q '"triangles_rasterized":[1-9]' "$work/stdout" && pass ||
+  fail "bench depth counts its triangles and fragments per frame"
+expect_ok "bench clear" bench --pass clear --width 128 --height 128 --frames 2
+grep -q '"pass":"clear"' "$work/stdout" && grep -q '"fragments_covered":0,' "$work/stdout" && pass ||
+  fail "bench clear draws nothing"
 expect_ok "bench lambert" bench --pass lambert --width 64 --height 64 --frames 1
 expect_ok "bench technique" bench --technique pcf --set kernel=3 --width 64 --height 64 --frames 1
 grep -q '"pass":"frame","technique":"pcf"' "$work/stdout" && pass || fail "bench --technique names the technique"
