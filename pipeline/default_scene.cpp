@@ -4,6 +4,8 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <string>
 
 namespace sl {
 
@@ -310,8 +312,83 @@ Scene makeMirrorRoomScene() {
   return scene;
 }
 
+// ---- Benchmark scene ----------------------------------------------------------------
+
+namespace {
+
+// A fixed 32-bit integer hash (a "lowbias32" xorshift-multiply mix), mapped
+// to [0, 1): the box field's sizes and turns, the same on every platform.
+float unitHash(uint32_t key) {
+  key ^= key >> 16;
+  key *= 0x7feb352du;
+  key ^= key >> 15;
+  key *= 0x846ca68bu;
+  key ^= key >> 16;
+  return float(key >> 8) * (1.0f / 16777216.0f);
+}
+
+// A closed box of 8 shared corners turned by `yawRadians` about +Y: 12
+// triangles, counter-clockwise seen from outside. Each corner's normal points
+// away from the box centre, so it leans out of all three faces it joins.
+void addClosedBox(MeshInstance& mesh, glm::vec3 center, glm::vec3 half, float yawRadians) {
+  const glm::vec3 xAxis(std::cos(yawRadians), 0.0f, -std::sin(yawRadians)), yAxis(0.0f, 1.0f, 0.0f),
+      zAxis(std::sin(yawRadians), 0.0f, std::cos(yawRadians));
+  const uint32_t first = uint32_t(mesh.positions.size());
+  // Corner c has bit 0 for +x, bit 1 for +y, bit 2 for +z.
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 sign(c & 1 ? 1.0f : -1.0f, c & 2 ? 1.0f : -1.0f, c & 4 ? 1.0f : -1.0f);
+    const glm::vec3 offset = sign.x * half.x * xAxis + sign.y * half.y * yAxis + sign.z * half.z * zAxis;
+    mesh.positions.push_back(center + offset);
+    mesh.normals.push_back(glm::normalize(offset));
+  }
+  // Each face's corners counter-clockwise seen from outside (the box frame
+  // is right-handed, as the world's).
+  const uint32_t faces[6][4] = {{1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3}, {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
+  for (const auto& f : faces) {
+    mesh.indices.insert(mesh.indices.end(), {first + f[0], first + f[1], first + f[2], first + f[0], first + f[2],
+                                             first + f[3]});
+  }
+}
+
+}  // namespace
+
+Scene makeBoxFieldScene() {
+  Scene scene;
+  enum : int { kGround, kWarm, kCool };
+  scene.materials = {material("ground", {0.6f, 0.6f, 0.6f}), material("warm", {0.85f, 0.45f, 0.2f}),
+                     material("cool", {0.25f, 0.45f, 0.8f})};
+  constexpr int kColumns = 144, kRows = 145;  // 20,880 boxes
+  constexpr float kPitch = 1.0f;              // metres between box centres
+  const float x0 = -0.5f * kPitch * float(kColumns - 1), z0 = -0.5f * kPitch * float(kRows - 1);
+
+  // The ground: a closed slab 0.2 m thick whose top is y = 0.
+  MeshInstance ground = namedMesh("ground", kGround);
+  addClosedBox(ground, {0.0f, -0.1f, 0.0f}, {0.5f * kPitch * float(kColumns + 2), 0.1f, 0.5f * kPitch * float(kRows + 2)},
+               0.0f);
+  scene.meshes.push_back(std::move(ground));
+
+  // One mesh per row of boxes; every box's size and turn from its cell's hash.
+  for (int row = 0; row < kRows; ++row) {
+    MeshInstance mesh = namedMesh("boxes_row" + std::to_string(row), row % 2 == 0 ? kWarm : kCool);
+    for (int column = 0; column < kColumns; ++column) {
+      const uint32_t cell = uint32_t(row * kColumns + column) * 4u;
+      const glm::vec3 half(0.15f + 0.25f * unitHash(cell), 0.15f + 1.1f * unitHash(cell + 1),
+                           0.15f + 0.25f * unitHash(cell + 2));
+      const float yaw = glm::radians(30.0f) * (unitHash(cell + 3) - 0.5f);
+      addClosedBox(mesh, {x0 + kPitch * float(column), half.y, z0 + kPitch * float(row)}, half, yaw);
+    }
+    scene.meshes.push_back(std::move(mesh));
+  }
+  scene.cameras = {cameraAt({0.0f, 45.0f, 95.0f}, {0.0f, 0.0f, 5.0f}, 50.0f)};
+  scene.cameras[0].farPlane = 400.0f;
+  scene.lights = {sunAlong({-0.5f, -1.0f, -0.35f})};
+  scene.updateBounds();
+  scene.log = {"built-in scene boxes"};
+  return scene;
+}
+
 std::vector<std::string> builtinSceneNames() {
-  return {"default", "open-meshes", "nested-volumes", "mirrors", "mirror-room"};
+  return {"default", "open-meshes", "nested-volumes", "mirrors", "mirror-room", "boxes"};
 }
 
 std::optional<Scene> makeBuiltinScene(std::string_view name) {
@@ -320,6 +397,7 @@ std::optional<Scene> makeBuiltinScene(std::string_view name) {
   if (name == "nested-volumes") return makeNestedVolumesScene();
   if (name == "mirrors") return makeMirrorScene();
   if (name == "mirror-room") return makeMirrorRoomScene();
+  if (name == "boxes") return makeBoxFieldScene();
   return std::nullopt;
 }
 

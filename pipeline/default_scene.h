@@ -34,6 +34,15 @@
 //                     floor, a pillar standing in it, a lamp under the
 //                     ceiling: where a parallax-corrected cube map with the
 //                     room as its box is right but for the pillar.
+//
+// And one for the benchmarks (issue 8, tools/peer):
+//   "boxes"           a field of 144 x 145 closed boxes (8 welded corners,
+//                     12 triangles each) of varied sizes, each turned a
+//                     little about +Y, on a closed ground slab: 250,572
+//                     triangles, one mesh per row of boxes; a sun at an
+//                     angle and a camera looking over the field. The sizes
+//                     and turns come from a fixed integer hash: the same
+//                     scene on every platform.
 #pragma once
 
 #include <optional>
@@ -50,8 +59,9 @@ Scene makeOpenMeshScene();
 Scene makeNestedVolumesScene();
 Scene makeMirrorScene();
 Scene makeMirrorRoomScene();
+Scene makeBoxFieldScene();
 
-// "default", "open-meshes", "nested-volumes", "mirrors", "mirror-room".
+// "default", "open-meshes", "nested-volumes", "mirrors", "mirror-room", "boxes".
 std::vector<std::string> builtinSceneNames();
 // The built-in scene of that name; nullopt for an unknown name.
 std::optional<Scene> makeBuiltinScene(std::string_view name);

@@ -13,6 +13,7 @@ add_executable(test_pipeline
   mesh_checks.cpp
   test_scene_types.cpp
   test_default_scene.cpp
+  test_box_field_scene.cpp
   test_image_io.cpp
   test_gltf_features.cpp
   test_gltf_mutations.cpp
