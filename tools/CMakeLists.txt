@@ -16,3 +16,12 @@ target_compile_definitions(shadowlab_cli PUBLIC SHADOWLAB_VERSION="${PROJECT_VER
 
 add_executable(shadowlab shadowlab.cpp)
 target_link_libraries(shadowlab PRIVATE shadowlab_cli)
+
+# shadowlab-peer (tools/peer): the same passes on Mesa's llvmpipe, side by
+# side (issue 8). Only where Debian's GL and EGL development packages are.
+find_package(OpenGL COMPONENTS OpenGL EGL)
+if(OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND)
+  add_subdirectory(peer)
+else()
+  message(STATUS "shadowlab-peer not built: OpenGL/EGL not found (install libopengl-dev libegl-dev libgl1-mesa-dri)")
+endif()

@@ -13,3 +13,11 @@ gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_test(NAME determinism_gate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/determinism_gate.sh $<TARGET_FILE:shadowlab> ${PROJECT_SOURCE_DIR}/../shared)
 set_tests_properties(determinism_gate PROPERTIES TIMEOUT 900)
+
+# The llvmpipe peer (tools/peer, issue 8) where it is built: the depth pass
+# of the default scene runs, and llvmpipe covers the same texels within a
+# few. Never needed: skipped where Mesa's GL and EGL packages are missing.
+if(TARGET shadowlab-peer)
+  add_test(NAME peer_depth_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/peer_smoke.sh $<TARGET_FILE:shadowlab-peer>)
+  set_tests_properties(peer_depth_smoke PROPERTIES TIMEOUT 30)
+endif()

@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# Issue 8's side-by-side benchmark: shadowlab against Mesa's llvmpipe on the
+# passes the shadow algorithms are made of (tools/peer/peer_inputs.h): the
+# 2048 x 2048 light depth pass, the 1920 x 1080 camera pass with 2x2 PCF,
+# and the z-fail stencil pass of silhouette volumes. For each scene and
+# 1 and 2 threads, shadowlab-peer runs both alternately and prints one JSON
+# line per workload; they are gathered in OUT_DIR/results.jsonl, and
+# OUT_DIR/table.md holds the medians, ratios (llvmpipe / shadowlab), each
+# side's 2-thread speedup and the agreement of llvmpipe's buffers with
+# shadowlab's, under the CPU and Mesa version it was measured on.
+# A benchmark, not a test: the figures are noisy where other work shares the
+# machine; run it on a quiet one.
+#   usage: tools/llvmpipe_bench.sh [OUT_DIR]   (default out/llvmpipe-bench in the checkout)
+# Environment: SHADOWLAB_BUILD (the build folder, default build; configured
+# and built here if needed), SHADOWLAB_SHARED (default ../shared),
+# BENCH_FRAMES (timed runs per side, default 7), BENCH_THREADS (default "1 2").
+set -euo pipefail
+[[ $# -le 1 ]] || { echo "usage: llvmpipe_bench.sh [OUT_DIR]" >&2; exit 2; }
+out=${1:+$(realpath -m "$1")}  # a given folder is relative to where the script is run
+cd "$(dirname "$0")/.."
+out=${out:-$PWD/out/llvmpipe-bench}
+build=${SHADOWLAB_BUILD:-build}
+shared=${SHADOWLAB_SHARED:-../shared}
+frames=${BENCH_FRAMES:-7}
+read -ra thread_counts <<<"${BENCH_THREADS:-1 2}"
+if [[ -d $out && -n $(ls -A "$out") ]]; then
+  echo "llvmpipe_bench: $out exists and is not empty; give a new folder" >&2
+  exit 2
+fi
+
+# Build the peer (configuring first if the build folder is new).
+if [[ ! -f $build/CMakeCache.txt ]]; then
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+peer=$build/tools/peer/shadowlab-peer
+if ! cmake --build "$build" --target shadowlab-peer -j2 >"$build/.llvmpipe_bench_build.log" 2>&1 || [[ ! -x $peer ]]; then
+  if ! grep -q '^OPENGL_egl_LIBRARY:FILEPATH=/' "$build/CMakeCache.txt" ||
+    ! grep -q '^OPENGL_opengl_LIBRARY:FILEPATH=/' "$build/CMakeCache.txt"; then
+    echo "llvmpipe_bench: shadowlab-peer is not built: Mesa's GL and EGL development files are missing" \
+      "(apt-get install libegl-dev libopengl-dev libgl1-mesa-dri, then rerun)" >&2
+  else
+    tail -n 20 "$build/.llvmpipe_bench_build.log" >&2
+    echo "llvmpipe_bench: building shadowlab-peer failed" >&2
+  fi
+  exit 2
+fi
+
+# The scenes: a name, then the peer's flags (the zdm2 arena seen from above,
+# as the shadow-volume study sees it).
+scenes=(
+  "boxes|--scene builtin:boxes"
+  "zdm2-arena|--scene $shared/scenes/sauerbraten_zdm2/zdm2.glb --eye 0,700,500 --target 0,0,0"
+  "metal_rough_spheres|--scene $shared/scenes/metal_rough_spheres/MetalRoughSpheresNoTextures.glb"
+)
+mkdir -p "$out"
+results=$out/results.jsonl
+: >"$results"
+for entry in "${scenes[@]}"; do
+  name=${entry%%|*}
+  read -ra flags <<<"${entry#*|}"
+  if [[ ${flags[1]} != builtin:* && ! -f ${flags[1]} ]]; then
+    echo "llvmpipe_bench: note: skipping $name (${flags[1]} is missing)" >&2
+    continue
+  fi
+  for threads in "${thread_counts[@]}"; do
+    echo "llvmpipe_bench: $name, $threads thread(s)" >&2
+    "$peer" "${flags[@]}" --threads "$threads" --frames "$frames" --workload all 2>"$out/.stderr" |
+      sed "s/^{/{\"name\":\"$name\",/" >>"$results" || { cat "$out/.stderr" >&2; exit 1; }
+  done
+done
+rm -f "$out/.stderr"
+
+# One number or string of a JSON line (flat, as the peer prints it).
+field() {  # line key
+  local v
+  v=$(grep -o "\"$2\":\(\"[^\"]*\"\|[^,}]*\)" <<<"$1" | head -1) || true
+  v=${v#*:}
+  v=${v#\"}
+  echo "${v%\"}"
+}
+
+# The table: a row per scene, workload and thread count; the speedup of
+# each side from 1 to 2 threads on the 2-thread rows.
+table=$out/table.md
+renderer=""
+{
+  echo "| scene | workload | threads | shadowlab ms | llvmpipe ms | ratio | shadowlab 2t speedup | llvmpipe 2t speedup | agreement |"
+  echo "|---|---|---|---:|---:|---:|---:|---:|---|"
+  declare -A one_sl one_gl
+  while IFS= read -r line; do
+    name=$(field "$line" name)
+    workload=$(field "$line" workload)
+    threads=$(field "$line" threads)
+    sl=$(field "$line" shadowlab_ms)
+    gl=$(field "$line" llvmpipe_ms)
+    renderer=$(field "$line" gl_renderer)
+    key="$name/$workload"
+    speed_sl="" speed_gl=""
+    if [[ $threads == 1 ]]; then
+      one_sl[$key]=$sl one_gl[$key]=$gl
+    elif [[ $threads == 2 && -n ${one_sl[$key]:-} ]]; then
+      speed_sl=$(awk -v a="${one_sl[$key]}" -v b="$sl" 'BEGIN { printf "%.2f", a / b }')
+      speed_gl=$(awk -v a="${one_gl[$key]}" -v b="$gl" 'BEGIN { printf "%.2f", a / b }')
+    fi
+    agreement="coverage +$(field "$line" coverage_only_shadowlab)/-$(field "$line" coverage_only_llvmpipe)"
+    agreement+=", depth $(field "$line" depth_differ) (max $(field "$line" depth_max_diff))"
+    [[ $workload == camera ]] &&
+      agreement+=", shade $(field "$line" shade_differ) (max $(field "$line" shade_max_diff))"
+    [[ $workload == stencil ]] &&
+      agreement+=", stencil $(field "$line" stencil_differ) (nonzero $(field "$line" stencil_nonzero_shadowlab)/$(field "$line" stencil_nonzero_llvmpipe))"
+    printf '| %s (%s tris) | %s | %s | %.1f | %.1f | %.2f | %s | %s | %s |\n' "$name" "$(field "$line" triangles)" \
+      "$workload" "$threads" "$sl" "$gl" "$(field "$line" ratio)" "$speed_sl" "$speed_gl" "$agreement"
+  done <"$results"
+  echo
+  echo "ratio = llvmpipe ms / shadowlab ms (above 1: shadowlab is faster); medians of $frames alternating runs."
+  echo "agreement: coverage +N/-M = pixels written by shadowlab only / by llvmpipe only; depth = pixels where both"
+  echo "wrote and depths differ by more than 1e-6; shade = Lambert * lit differs by more than 1/256; stencil ="
+  echo "pixels whose counts differ (nonzero counts shadowlab/llvmpipe)."
+  echo
+  echo "CPU: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores;" \
+    "SIMD: $(grep -o -w 'avx2\|avx512f\|avx512bw\|avx512vl' /proc/cpuinfo | sort -u | tr '\n' ' ' | sed 's/ $//')"
+  echo "Mesa: $(tail -n1 "$results" | grep -o '"gl_version":"[^"]*"' | cut -d'"' -f4); renderer: $(tail -n1 "$results" | grep -o '"gl_renderer":"[^"]*"' | cut -d'"' -f4)"
+} >"$table"
+cat "$table"

@@ -1,0 +1,28 @@
+// How far llvmpipe's buffers are from shadowlab's after the same workload:
+// a real GL implementation as a second opinion on coverage, depth, shading
+// and stencil counts. Neither side is the truth; a difference is a pixel to
+// look at, not a failure.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "tools/peer/peer_inputs.h"
+
+namespace sl::peer {
+
+// Depths further apart than this count as different: a float32 window depth
+// in [0.5, 1) has steps of 2^-24 to 2^-23, so this is about 8 to 16 steps,
+// more than two implementations' interpolation orders differ by.
+inline constexpr float kDepthTolerance = 1e-6f;
+// Shades (Lambert * lit, in [0, 1]) further apart than this differ: an 8-bit
+// step, more than llvmpipe's fixed-point filter weights move a shade by.
+inline constexpr float kShadeTolerance = 1.0f / 256.0f;
+
+// The agreement fields of the JSON line: coverage_only_shadowlab,
+// coverage_only_llvmpipe (depth written on one side and not the other:
+// depth < 1), depth_differ, depth_max_diff (where both wrote), then, where
+// both sides have them, shade_differ, shade_max_diff, stencil_differ,
+// stencil_nonzero_shadowlab, stencil_nonzero_llvmpipe.
+nlohmann::ordered_json agreementOf(const Planes& shadowlab, const Planes& llvmpipe);
+
+}  // namespace sl::peer
