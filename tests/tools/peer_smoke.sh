@@ -2,7 +2,8 @@
 # shadowlab-peer on the small default scene, depth workload, one frame: it
 # must exit 0 and print a JSON line in which llvmpipe's coverage of the map
 # differs from shadowlab's by at most MAX_PIXELS pixels each way (both use 8
-# sub-pixel bits and the top-left rule; measured 0 and 0, see the report).
+# sub-pixel bits and the top-left rule; measured 1 and 1: a texel centre on
+# an edge, where the two snap a vertex to a different 1/256).
 #   usage: peer_smoke.sh PEER
 set -euo pipefail
 peer=$1

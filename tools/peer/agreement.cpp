@@ -11,7 +11,7 @@ nlohmann::ordered_json agreementOf(const Planes& shadowlab, const Planes& llvmpi
   if (llvmpipe.depth.size() != pixels) throw std::logic_error("peer: read-back sizes differ");
 
   // Coverage and depth: written means depth below the clear value 1.
-  int64_t onlyShadowlab = 0, onlyLlvmpipe = 0, depthDiffer = 0, shadeDiffer = 0;
+  int64_t onlyShadowlab = 0, onlyLlvmpipe = 0, depthDiffer = 0, surfaceDiffer = 0, shadeDiffer = 0;
   double depthMax = 0.0, shadeMax = 0.0;
   const bool shades = !shadowlab.shade.empty() && !llvmpipe.shade.empty();
   for (size_t p = 0; p < pixels; ++p) {
@@ -21,6 +21,7 @@ nlohmann::ordered_json agreementOf(const Planes& shadowlab, const Planes& llvmpi
     if (!(a && b)) continue;
     const double depth = std::abs(double(shadowlab.depth[p]) - double(llvmpipe.depth[p]));
     depthDiffer += depth > kDepthTolerance;
+    surfaceDiffer += depth > kSurfaceTolerance;
     depthMax = std::max(depthMax, depth);
     if (!shades) continue;
     const double shade = std::abs(double(shadowlab.shade[p]) - double(llvmpipe.shade[p]));
@@ -31,6 +32,7 @@ nlohmann::ordered_json agreementOf(const Planes& shadowlab, const Planes& llvmpi
   fields["coverage_only_llvmpipe"] = onlyLlvmpipe;
   fields["depth_differ"] = depthDiffer;
   fields["depth_max_diff"] = depthMax;
+  fields["depth_differ_1e-4"] = surfaceDiffer;
   if (shades) {
     fields["shade_differ"] = shadeDiffer;
     fields["shade_max_diff"] = shadeMax;

@@ -74,8 +74,12 @@ int run(const Flags& flags) {
   for (const std::string& workload : workloads) {
     std::pair<double, double> ms;
     Planes a, b;
+    const auto timed = [&](const std::function<void()>& shadowlabRun, const std::function<void()>& llvmpipeRun) {
+      shadowlab.resetStats();
+      ms = alternate(shadowlabRun, llvmpipeRun, flags.frames);
+    };
     if (workload == "depth") {
-      ms = alternate([&] { shadowlab.runDepth(); }, [&] { llvmpipe.runDepth(); }, flags.frames);
+      timed([&] { shadowlab.runDepth(); }, [&] { llvmpipe.runDepth(); });
       mapDrawn = true;
       a = shadowlab.depthPlanes();
       b = llvmpipe.depthPlanes();
@@ -86,13 +90,13 @@ int run(const Flags& flags) {
         mapDrawn = true;
       }
       shadowlab.prepareCamera();
-      ms = alternate([&] { shadowlab.runCamera(); }, [&] { llvmpipe.runCamera(); }, flags.frames);
+      timed([&] { shadowlab.runCamera(); }, [&] { llvmpipe.runCamera(); });
       a = shadowlab.cameraPlanes();
       b = llvmpipe.cameraPlanes();
     } else {
       shadowlab.prepareStencil();
       llvmpipe.prepareStencil();
-      ms = alternate([&] { shadowlab.runStencil(); }, [&] { llvmpipe.runStencil(); }, flags.frames);
+      timed([&] { shadowlab.runStencil(); }, [&] { llvmpipe.runStencil(); });
       a = shadowlab.stencilPlanes();
       b = llvmpipe.stencilPlanes();
     }
@@ -108,6 +112,10 @@ int run(const Flags& flags) {
         {"llvmpipe_ms", ms.second},
         {"ratio", ms.second / ms.first},
     };
+    // shadowlab's work per run (the warm-up and every timed run did the same).
+    const uint64_t runs = uint64_t(flags.frames) + 1;
+    line["shadowlab_triangles_rasterized"] = shadowlab.stats().trianglesRasterized / runs;
+    line["shadowlab_fragments"] = shadowlab.stats().fragmentsCovered / runs;
     if (workload == "stencil")
       line["volume_triangles"] = (inputs->volumes.sides.size() + inputs->volumes.caps.size()) / 3;
     line.update(agreementOf(a, b));

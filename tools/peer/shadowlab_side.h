@@ -25,6 +25,10 @@ class ShadowlabSide {
   void prepareStencil();
   void runStencil();
 
+  // The rasterizer's counters since the last resetStats (every run adds the same).
+  void resetStats() { rasterizer_.resetStats(); }
+  const raster::RasterStats& stats() const { return rasterizer_.stats(); }
+
   Planes depthPlanes() const;
   Planes cameraPlanes() const;
   Planes stencilPlanes() const;
