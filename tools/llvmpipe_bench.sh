@@ -53,6 +53,7 @@ scenes=(
   "metal_rough_spheres|--scene $shared/scenes/metal_rough_spheres/MetalRoughSpheresNoTextures.glb"
 )
 mkdir -p "$out"
+load_before=$(cut -d' ' -f1-3 /proc/loadavg)  # other work on the machine makes the figures noisy
 results=$out/results.jsonl
 : >"$results"
 for entry in "${scenes[@]}"; do
@@ -79,10 +80,11 @@ field() {  # line key
   echo "${v%\"}"
 }
 
+short() { awk -v x="$1" 'BEGIN { printf "%.2g", x }'; }
+
 # The table: a row per scene, workload and thread count; the speedup of
 # each side from 1 to 2 threads on the 2-thread rows.
 table=$out/table.md
-renderer=""
 {
   echo "| scene | workload | threads | shadowlab ms | llvmpipe ms | ratio | shadowlab 2t speedup | llvmpipe 2t speedup | agreement |"
   echo "|---|---|---|---:|---:|---:|---:|---:|---|"
@@ -93,7 +95,6 @@ renderer=""
     threads=$(field "$line" threads)
     sl=$(field "$line" shadowlab_ms)
     gl=$(field "$line" llvmpipe_ms)
-    renderer=$(field "$line" gl_renderer)
     key="$name/$workload"
     speed_sl="" speed_gl=""
     if [[ $threads == 1 ]]; then
@@ -103,9 +104,10 @@ renderer=""
       speed_gl=$(awk -v a="${one_gl[$key]}" -v b="$gl" 'BEGIN { printf "%.2f", a / b }')
     fi
     agreement="coverage +$(field "$line" coverage_only_shadowlab)/-$(field "$line" coverage_only_llvmpipe)"
-    agreement+=", depth $(field "$line" depth_differ) (max $(field "$line" depth_max_diff))"
+    agreement+=", depth $(field "$line" depth_differ) / $(field "$line" depth_differ_1e-4)"
+    agreement+=" (max $(short "$(field "$line" depth_max_diff)"))"
     [[ $workload == camera ]] &&
-      agreement+=", shade $(field "$line" shade_differ) (max $(field "$line" shade_max_diff))"
+      agreement+=", shade $(field "$line" shade_differ) (max $(short "$(field "$line" shade_max_diff)"))"
     [[ $workload == stencil ]] &&
       agreement+=", stencil $(field "$line" stencil_differ) (nonzero $(field "$line" stencil_nonzero_shadowlab)/$(field "$line" stencil_nonzero_llvmpipe))"
     printf '| %s (%s tris) | %s | %s | %.1f | %.1f | %.2f | %s | %s | %s |\n' "$name" "$(field "$line" triangles)" \
@@ -113,12 +115,16 @@ renderer=""
   done <"$results"
   echo
   echo "ratio = llvmpipe ms / shadowlab ms (above 1: shadowlab is faster); medians of $frames alternating runs."
-  echo "agreement: coverage +N/-M = pixels written by shadowlab only / by llvmpipe only; depth = pixels where both"
-  echo "wrote and depths differ by more than 1e-6; shade = Lambert * lit differs by more than 1/256; stencil ="
-  echo "pixels whose counts differ (nonzero counts shadowlab/llvmpipe)."
+  echo "agreement: coverage +N/-M = pixels written by shadowlab only / by llvmpipe only; depth A / B = pixels"
+  echo "where both wrote and depths differ by more than 1e-6 / by more than 1e-4 (a different surface); shade ="
+  echo "pixels whose Lambert * lit differs by more than 1/256; stencil = pixels whose counts differ (nonzero"
+  echo "counts shadowlab/llvmpipe)."
   echo
   echo "CPU: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores;" \
-    "SIMD: $(grep -o -w 'avx2\|avx512f\|avx512bw\|avx512vl' /proc/cpuinfo | sort -u | tr '\n' ' ' | sed 's/ $//')"
-  echo "Mesa: $(tail -n1 "$results" | grep -o '"gl_version":"[^"]*"' | cut -d'"' -f4); renderer: $(tail -n1 "$results" | grep -o '"gl_renderer":"[^"]*"' | cut -d'"' -f4)"
+    "SIMD flags: $(lscpu | sed -n 's/^Flags: *//p' | tr ' ' '\n' | grep -x 'sse4_2\|avx\|avx2\|fma\|avx512[a-z]*' |
+      tr '\n' ' ')"
+  last=$(tail -n1 "$results")
+  echo "Mesa: $(field "$last" gl_version | grep -o 'Mesa.*'), renderer $(field "$last" gl_renderer);" \
+    "load average before / after: $load_before / $(cut -d' ' -f1-3 /proc/loadavg)"
 } >"$table"
 cat "$table"
