@@ -2,7 +2,9 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -352,26 +354,27 @@ void addClosedBox(MeshInstance& mesh, glm::vec3 center, glm::vec3 half, float ya
 
 }  // namespace
 
-Scene makeBoxFieldScene() {
+Scene makeBoxFieldScene() { return makeBoxFieldScene(144, 145); }  // 20,880 boxes
+
+Scene makeBoxFieldScene(int columns, int rows) {
   Scene scene;
   enum : int { kGround, kWarm, kCool };
   scene.materials = {material("ground", {0.6f, 0.6f, 0.6f}), material("warm", {0.85f, 0.45f, 0.2f}),
                      material("cool", {0.25f, 0.45f, 0.8f})};
-  constexpr int kColumns = 144, kRows = 145;  // 20,880 boxes
-  constexpr float kPitch = 1.0f;              // metres between box centres
-  const float x0 = -0.5f * kPitch * float(kColumns - 1), z0 = -0.5f * kPitch * float(kRows - 1);
+  constexpr float kPitch = 1.0f;  // metres between box centres
+  const float x0 = -0.5f * kPitch * float(columns - 1), z0 = -0.5f * kPitch * float(rows - 1);
 
   // The ground: a closed slab 0.2 m thick whose top is y = 0.
   MeshInstance ground = namedMesh("ground", kGround);
-  addClosedBox(ground, {0.0f, -0.1f, 0.0f}, {0.5f * kPitch * float(kColumns + 2), 0.1f, 0.5f * kPitch * float(kRows + 2)},
+  addClosedBox(ground, {0.0f, -0.1f, 0.0f}, {0.5f * kPitch * float(columns + 2), 0.1f, 0.5f * kPitch * float(rows + 2)},
                0.0f);
   scene.meshes.push_back(std::move(ground));
 
   // One mesh per row of boxes; every box's size and turn from its cell's hash.
-  for (int row = 0; row < kRows; ++row) {
+  for (int row = 0; row < rows; ++row) {
     MeshInstance mesh = namedMesh("boxes_row" + std::to_string(row), row % 2 == 0 ? kWarm : kCool);
-    for (int column = 0; column < kColumns; ++column) {
-      const uint32_t cell = uint32_t(row * kColumns + column) * 4u;
+    for (int column = 0; column < columns; ++column) {
+      const uint32_t cell = uint32_t(row * columns + column) * 4u;
       const glm::vec3 half(0.15f + 0.25f * unitHash(cell), 0.15f + 1.1f * unitHash(cell + 1),
                            0.15f + 0.25f * unitHash(cell + 2));
       const float yaw = glm::radians(30.0f) * (unitHash(cell + 3) - 0.5f);
@@ -379,8 +382,11 @@ Scene makeBoxFieldScene() {
     }
     scene.meshes.push_back(std::move(mesh));
   }
-  scene.cameras = {cameraAt({0.0f, 45.0f, 95.0f}, {0.0f, 0.0f, 5.0f}, 50.0f)};
-  scene.cameras[0].farPlane = 400.0f;
+  // The camera of the 144 x 145 field, moved back as far as a larger field
+  // is larger, so that it sees as much of it.
+  const float scale = std::max(1.0f, float(std::max(columns, rows)) / 145.0f);
+  scene.cameras = {cameraAt({0.0f, 45.0f * scale, 95.0f * scale}, {0.0f, 0.0f, 5.0f}, 50.0f)};
+  scene.cameras[0].farPlane = 400.0f * scale;
   scene.lights = {sunAlong({-0.5f, -1.0f, -0.35f})};
   scene.updateBounds();
   scene.log = {"built-in scene boxes"};
@@ -398,6 +404,20 @@ std::optional<Scene> makeBuiltinScene(std::string_view name) {
   if (name == "mirrors") return makeMirrorScene();
   if (name == "mirror-room") return makeMirrorRoomScene();
   if (name == "boxes") return makeBoxFieldScene();
+  if (name.starts_with("boxes:")) {
+    // boxes:TRIANGLES, about that many: a near-square grid of boxes.
+    const std::string_view count = name.substr(6);
+    int64_t triangles = 0;
+    const auto [end, error] = std::from_chars(count.data(), count.data() + count.size(), triangles);
+    if (error != std::errc() || end != count.data() + count.size() || triangles < kMinBoxFieldTriangles ||
+        triangles > kMaxBoxFieldTriangles) {
+      return std::nullopt;
+    }
+    const int64_t boxes = std::max<int64_t>(1, (triangles - 12) / 12);  // the ground slab is a box too
+    const int columns = std::max(1, int(std::lround(std::sqrt(double(boxes)))));
+    const int rows = std::max(1, int(std::lround(double(boxes) / columns)));
+    return makeBoxFieldScene(columns, rows);
+  }
   return std::nullopt;
 }
 

@@ -43,8 +43,13 @@
 //                     angle and a camera looking over the field. The sizes
 //                     and turns come from a fixed integer hash: the same
 //                     scene on every platform.
+//   "boxes:N"         the same field with about N triangles (a near-square
+//                     grid of boxes, N in [24, 16,000,000]), the camera moved
+//                     back as the field grows: for sweeps of cost against
+//                     triangle count (tools/scaling_study.sh).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -60,10 +65,12 @@ Scene makeNestedVolumesScene();
 Scene makeMirrorScene();
 Scene makeMirrorRoomScene();
 Scene makeBoxFieldScene();
+Scene makeBoxFieldScene(int columns, int rows);
+inline constexpr int64_t kMinBoxFieldTriangles = 24, kMaxBoxFieldTriangles = 16'000'000;
 
 // "default", "open-meshes", "nested-volumes", "mirrors", "mirror-room", "boxes".
 std::vector<std::string> builtinSceneNames();
-// The built-in scene of that name; nullopt for an unknown name.
+// The built-in scene of that name (or "boxes:N"); nullopt for an unknown name.
 std::optional<Scene> makeBuiltinScene(std::string_view name);
 
 }  // namespace sl

@@ -31,7 +31,8 @@ std::string builtinSceneList() {
 
 Scene builtinScene(std::string_view name) {
   if (std::optional<Scene> scene = makeBuiltinScene(name)) return std::move(*scene);
-  throw UsageError("unknown built-in scene '" + std::string(name) + "' (" + builtinSceneList() + ")");
+  throw UsageError("unknown built-in scene '" + std::string(name) + "' (" + builtinSceneList() +
+                   ", or boxes:N for a box field of about N triangles, N in [24, 16000000])");
 }
 
 }  // namespace

@@ -3,6 +3,9 @@
 #include "mesh_checks.h"
 #include "pipeline/default_scene.h"
 
+#include <optional>
+#include <string>
+
 #include <gtest/gtest.h>
 
 namespace sl {
@@ -57,8 +60,10 @@ TEST(BoxFieldScene, BoxesStandOnTheGroundInTheirOwnCells) {
       const glm::vec3 centre = 0.5f * (lo + hi);
       EXPECT_LT(hi.x - centre.x, 0.5f) << mesh.name << " box " << box / 8;
       EXPECT_LT(hi.z - centre.z, 0.5f) << mesh.name << " box " << box / 8;
-      if (box > 0) EXPECT_NEAR(centre.x - previousCentre.x, 1.0f, 1e-4f) << mesh.name << " box " << box / 8;
-      if (box > 0) EXPECT_NEAR(centre.z, previousCentre.z, 1e-4f) << mesh.name << " box " << box / 8;
+      if (box > 0) {
+        EXPECT_NEAR(centre.x - previousCentre.x, 1.0f, 1e-4f) << mesh.name << " box " << box / 8;
+        EXPECT_NEAR(centre.z, previousCentre.z, 1e-4f) << mesh.name << " box " << box / 8;
+      }
       previousCentre = centre;
       EXPECT_GE(lo.x, ground.boundsMin.x);
       EXPECT_LE(hi.x, ground.boundsMax.x);
@@ -66,6 +71,24 @@ TEST(BoxFieldScene, BoxesStandOnTheGroundInTheirOwnCells) {
       EXPECT_LE(hi.z, ground.boundsMax.z);
     }
   }
+}
+
+
+// "boxes:N" (the scaling study's sweep): about N triangles, whole closed
+// boxes; out-of-range or malformed counts are no scene.
+TEST(BoxFieldScene, SizedByTriangleCount) {
+  for (const int64_t wanted : {24, 10000, 40000, 1000000}) {
+    const std::optional<Scene> scene = makeBuiltinScene("boxes:" + std::to_string(wanted));
+    ASSERT_TRUE(scene) << wanted;
+    const double got = double(scene->triangleCount());
+    EXPECT_NEAR(got, double(wanted), 0.02 * double(wanted) + 12 * 40) << wanted;
+    EXPECT_EQ(scene->triangleCount() % 12, 0u);
+  }
+  const std::optional<Scene> small = makeBuiltinScene("boxes:1000");
+  ASSERT_TRUE(small);
+  for (const MeshInstance& mesh : small->meshes) EXPECT_TRUE(test::weldedEdges(mesh, kWeldQuantum).closed());
+  for (const char* bad : {"boxes:", "boxes:23", "boxes:16000001", "boxes:12x", "boxes:-5", "boxes:1e6"})
+    EXPECT_FALSE(makeBuiltinScene(bad)) << bad;
 }
 
 }  // namespace

@@ -163,7 +163,7 @@ for scene in default open-meshes nested-volumes; do
 done
 cmp -s "$work/builtin-default.png" "$work/builtin-open-meshes.png" && fail "built-in scenes differ" || pass
 expect_error "unknown built-in scene" "$work/builtin-bad.png" render builtin:nope --out "$work/builtin-bad.png"
-grep -q "unknown built-in scene 'nope' (default, open-meshes, nested-volumes, mirrors, mirror-room, boxes)" "$work/stderr" && pass \
+grep -q "unknown built-in scene 'nope' (default, open-meshes, nested-volumes, mirrors, mirror-room, boxes, or boxes:N for a box field of about N triangles, N in \[24, 16000000\])" "$work/stderr" && pass \
   || fail "the unknown built-in scene's error lists the names: $(cat "$work/stderr")"
 
 # --- shadowlab diff and sweep ------------------------------------------------------
