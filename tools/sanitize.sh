@@ -18,4 +18,6 @@ cmake --build build-sanitize -j"$jobs"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export SHADOWLAB_NO_MEMORY_LIMIT=1  # ASan reserves terabytes of address space
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E '^(determinism_gate|hostile_cli)$'
+# peer_depth_smoke runs Mesa's llvmpipe (JIT and driver threads) in the
+# process: a second opinion for the benchmark, not code of ours to sanitize.
+ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E '^(determinism_gate|hostile_cli|peer_depth_smoke)$'

@@ -7,11 +7,12 @@
 #     which writes 4 bytes a pixel and nothing else: the memory bound;
 # with 1 and 2 threads. Writes OUT_DIR/results.jsonl (bench's JSON lines, each
 # with its sweep), OUT_DIR/table.md (medians, triangles per second, depth
-# tests per second, clear bandwidth, 2-thread speedup) and OUT_DIR/scaling.svg
-# (both sweeps, log-log). Refuses an OUT_DIR that exists and is not empty.
+# tests per second, clear bandwidth, 2-thread speedup), OUT_DIR/scaling.svg
+# (both sweeps, log-log) and OUT_DIR/plot.txt (the same as text bars). Refuses an OUT_DIR that exists and is not empty.
 #   usage: tools/scaling_study.sh [OUT_DIR]   (default out/scaling in the checkout)
 # Environment: SHADOWLAB (the binary, default build/tools/shadowlab),
-# SCALING_FRAMES (timed frames per point, default 5), SCALING_TRIANGLES and
+# SCALING_FRAMES (timed frames per run, default 5), SCALING_REPEATS (runs per
+# point, the lowest median kept, default 3), SCALING_TRIANGLES and
 # SCALING_SIZES (space-separated lists replacing the defaults below).
 set -euo pipefail
 [[ $# -le 1 ]] || { echo "usage: scaling_study.sh [OUT_DIR]" >&2; exit 2; }
@@ -20,6 +21,7 @@ cd "$(dirname "$0")/.."
 out=${out:-out/scaling}
 shadowlab=${SHADOWLAB:-build/tools/shadowlab}
 frames=${SCALING_FRAMES:-5}
+repeats=${SCALING_REPEATS:-3}
 read -ra triangle_counts <<<"${SCALING_TRIANGLES:-10000 40000 250000 1000000 4000000}"
 read -ra sizes <<<"${SCALING_SIZES:-512 1024 2048 4096 8192}"
 [[ -x $shadowlab ]] || { echo "scaling_study: $shadowlab is not built" >&2; exit 2; }
@@ -31,14 +33,23 @@ mkdir -p "$out"
 results="$out/results.jsonl"
 : >"$results"
 
-# One bench run, its JSON line tagged with the sweep it belongs to.
+# Bench runs of one point, the line with the lowest median kept (this kind
+# of shared VM slows whole runs at random), tagged with its sweep.
 measure() {  # sweep threads bench-arguments...
   local sweep=$1 threads=$2
   shift 2
-  local line
-  line=$("$shadowlab" bench "$@" --threads "$threads" --frames "$frames" 2>/dev/null | head -1)
-  [[ $line == \{* ]] || { echo "scaling_study: bench $* failed" >&2; exit 1; }
-  echo "{\"sweep\":\"$sweep\",${line#\{}" >>"$results"
+  local line best="" best_ms=""
+  for ((run = 0; run < repeats; ++run)); do
+    line=$("$shadowlab" bench "$@" --threads "$threads" --frames "$frames" 2>/dev/null | head -1)
+    [[ $line == \{* ]] || { echo "scaling_study: bench $* failed" >&2; exit 1; }
+    local ms=${line#*\"median_ms\":}
+    ms=${ms%%,*}
+    if [[ -z $best ]] || awk -v a="$ms" -v b="$best_ms" 'BEGIN { exit !(a < b) }'; then
+      best=$line
+      best_ms=$ms
+    fi
+  done
+  echo "{\"sweep\":\"$sweep\",${best#\{}" >>"$results"
 }
 
 for threads in 1 2; do
@@ -70,7 +81,7 @@ fields sweep threads triangles width median_ms fragments_covered >"$out/fields.t
 
 cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
 simd=$(grep -o -w -E 'avx2|avx512f|fma' /proc/cpuinfo | sort -u | tr '\n' ' ')
-awk -F'\t' -v cpu="$cpu" -v simd="$simd" -v frames="$frames" '
+awk -F'\t' -v cpu="$cpu" -v simd="$simd" -v frames="$frames" -v repeats="$repeats" '
   { key = $1 "|" $3 "|" $4; ms[key "|" $2] = $5; frag[key] = $6; tri[key] = $3; size[key] = $4
     if (!(key in seen)) { seen[key] = 1; order[++n] = key } }
   END {
@@ -84,7 +95,7 @@ awk -F'\t' -v cpu="$cpu" -v simd="$simd" -v frames="$frames" '
       printf "| %s | %d | %dx%d | %.1f ms | %.1f ms | %.2f | %s | %s | %s |\n", p[1], tri[k], size[k], size[k], one, two, one / two, rate, tests, bw
     }
     print ""
-    print "Medians of " frames " frames (`shadowlab bench --pass depth|clear`); depth tests = pixel centres covered per frame."
+    print "The lowest of " repeats " medians of " frames " frames (`shadowlab bench --pass depth|clear`); depth tests = pixel centres covered per frame."
     print "CPU: " cpu "; SIMD: " simd
   }' "$out/fields.tsv" >"$out/table.md"
 
@@ -93,7 +104,8 @@ awk -F'\t' -v cpu="$cpu" -v simd="$simd" -v frames="$frames" '
 awk -F'\t' '
   function px(v, lo, hi, x0, w) { return x0 + w * (log(v) - log(lo)) / (log(hi) - log(lo)) }
   function py(v) { return 40 + 300 * (log(tmax) - log(v)) / (log(tmax) - log(tmin)) }
-  { n++; sw[n] = $1; th[n] = $2; tr[n] = $3; sz[n] = $4 * $4; ms[n] = $5
+  { if ($5 <= 0) $5 = 0.001  # a clear too short for the clock
+    n++; sw[n] = $1; th[n] = $2; tr[n] = $3; sz[n] = $4 * $4; ms[n] = $5
     if (tmin == "" || $5 < tmin) tmin = $5; if ($5 > tmax) tmax = $5
     if ($1 == "triangles") { if (trmin == "" || $3 < trmin) trmin = $3; if ($3 > trmax) trmax = $3 }
     else { if (szmin == "" || sz[n] < szmin) szmin = sz[n]; if (sz[n] > szmax) szmax = sz[n] } }
@@ -105,10 +117,10 @@ awk -F'\t' '
     for (q = 1; q <= 2; ++q) {
       x0 = q == 1 ? 60 : 510; lo = q == 1 ? trmin : szmin; hi = q == 1 ? trmax : szmax
       printf "<rect x=\"%d\" y=\"40\" width=\"360\" height=\"300\" fill=\"none\" stroke=\"#888\"/>\n", x0
-      printf "<text x=\"%d\" y=\"370\">%s</text>\n", x0 + 100, q == 1 ? "triangles (depth pass at 2048x2048)" : "target pixels (250k triangles)"
+      printf "<text x=\"%d\" y=\"370\">%s</text>\n", x0 + 100, (q == 1 ? "triangles (depth pass at 2048x2048)" : "target pixels (250k triangles)")
       for (m = 1; m <= n; ++m) if ((q == 1 && sw[m] == "triangles") || (q == 2 && sw[m] != "triangles")) {
         v = q == 1 ? tr[m] : sz[m]; x = px(v, lo, hi, x0, 360)
-        printf "<text x=\"%.0f\" y=\"355\" text-anchor=\"middle\" font-size=\"10\">%s</text>\n", x, v >= 1e6 ? sprintf("%gM", v / 1e6) : sprintf("%gk", v / 1e3)
+        printf "<text x=\"%.0f\" y=\"355\" text-anchor=\"middle\" font-size=\"10\">%s</text>\n", x, (v >= 1e6 ? sprintf("%gM", v / 1e6) : sprintf("%gk", v / 1e3))
       }
       split("1 2", threads, " ")
       for (t = 1; t <= 2; ++t) for (c = 1; c <= 2; ++c) {
@@ -131,6 +143,20 @@ awk -F'\t' '
     print "<text x=\"60\" y=\"25\">time per pass (log-log): red 1 thread, blue 2 threads; pale: a depth clear of the same target</text>"
     print "</svg>"
   }' "$out/fields.tsv" >"$out/scaling.svg"
+# The same as text (README): one bar per pass, its length the time on a log
+# scale from 0.1 ms to 10 s, 1 thread above 2 threads.
+awk -F'\t' '
+  function bar(v,   k, b) { k = int(12 * (log(v < 0.1 ? 0.1 : v) / log(10) + 1) + 0.5); b = ""; while (k-- > 0) b = b "#"; return b }
+  { key = $1 "|" $3 "|" $4; ms[key "|" $2] = $5; if (!(key in seen)) { seen[key] = 1; order[++n] = key } }
+  END {
+    print "time per pass, log scale: each 12 # are 10 times longer (0.1 ms at the left)"
+    for (i = 1; i <= n; ++i) {
+      split(order[i], p, "|")
+      label = p[1] == "triangles" ? sprintf("%9d triangles", p[2]) : sprintf("%-5s %5dx%-5d", p[1], p[3], p[3])
+      printf "%-20s 1 thread  %8.1f ms %s\n", label, ms[order[i] "|1"], bar(ms[order[i] "|1"])
+      printf "%-20s 2 threads %8.1f ms %s\n", "", ms[order[i] "|2"], bar(ms[order[i] "|2"])
+    }
+  }' "$out/fields.tsv" >"$out/plot.txt"
 rm "$out/fields.tsv"
 cat "$out/table.md"
-echo "scaling_study: wrote $out/table.md and $out/scaling.svg" >&2
+echo "scaling_study: wrote $out/table.md, $out/scaling.svg and $out/plot.txt" >&2
