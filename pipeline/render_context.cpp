@@ -18,10 +18,4 @@ raster::Framebuffer& FramebufferPool::get(std::string_view role, const raster::F
   return *entry.framebuffer;
 }
 
-Frame& RenderContext::scratchFrame(std::string_view role) {
-  auto it = scratchFrames_.find(role);
-  if (it == scratchFrames_.end()) it = scratchFrames_.emplace(std::string(role), Frame{}).first;
-  return it->second;
-}
-
 }  // namespace sl

@@ -45,16 +45,11 @@ struct RenderContext {
   raster::Rasterizer rasterizer;
   FramebufferPool framebuffers;
 
-  // A frame kept under `role` from one frame to the next, for what a
-  // technique renders besides its own frame (a reflection's view of the
-  // scene): as with the framebuffers, a fresh one's page faults cost more
-  // than filling it. Its contents are whatever the last user left.
-  Frame& scratchFrame(std::string_view role);
-
-  // Any other value a technique keeps under `role` from one frame to the
-  // next (a light's depth maps), for the same reason: default-constructed
-  // the first time, then whatever the last user left. A role holds one type
-  // (another throws std::bad_any_cast).
+  // A value a technique keeps under `role` from one frame to the next (a
+  // reflection's view of the scene as a Frame, a light's depth maps): as
+  // with the framebuffers, fresh memory's page faults cost more than filling
+  // it. Default-constructed the first time, then whatever the last user
+  // left. A role holds one type (another throws std::bad_any_cast).
   template <typename T>
   T& scratch(std::string_view role) {
     auto it = scratch_.find(role);
@@ -63,7 +58,6 @@ struct RenderContext {
   }
 
  private:
-  std::map<std::string, Frame, std::less<>> scratchFrames_;
   std::map<std::string, std::any, std::less<>> scratch_;
 };
 

@@ -350,10 +350,10 @@ void Rasterizer::clear(Framebuffer& target, const ClearValues& values) {
   finish();
   const int width = target.width();
   const float depth = std::clamp(values.depth, 0.0f, 1.0f);
+  const bool wholeColor = values.colorMask[0] && values.colorMask[1] && values.colorMask[2] && values.colorMask[3];
   impl_->pool.parallelFor(size_t(target.height()), [&](size_t row) {
     const int y = int(row);
     const size_t begin = target.pixelIndex(0, y), end = begin + size_t(width);
-    const bool wholeColor = values.colorMask[0] && values.colorMask[1] && values.colorMask[2] && values.colorMask[3];
     if (values.clearColor) {
       for (int t = 0; t < target.colorTargetCount(); ++t) {
         auto& plane = target.color(t);

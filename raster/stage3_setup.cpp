@@ -7,8 +7,6 @@ namespace sl::raster {
 
 namespace {
 
-using FixedVertex = SnappedVertex;
-
 // floor(a / b) for b > 0.
 int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
@@ -24,7 +22,7 @@ void coveredPixelRange(int64_t lo, int64_t hi, int32_t& first, int32_t& last) {
 // functions are positive inside, image coordinates (y down): a top edge is
 // horizontal with the triangle below it, which here means it runs towards +x;
 // a left edge runs upwards (towards -y).
-bool isTopLeft(const FixedVertex& from, const FixedVertex& to) {
+bool isTopLeft(const SnappedVertex& from, const SnappedVertex& to) {
   const int64_t dx = to.x - from.x, dy = to.y - from.y;
   return dy < 0 || (dy == 0 && dx > 0);
 }
@@ -66,8 +64,8 @@ SetupTriangle unpack(const PackedTriangle& p) {
   constexpr int64_t S = kSubpixelScale, half = kSubpixelScale / 2;
   SetupTriangle t;
   for (int i = 0; i < 3; ++i) {
-    const FixedVertex from{p.x[(i + 1) % 3], p.y[(i + 1) % 3], nullptr};
-    const FixedVertex to{p.x[(i + 2) % 3], p.y[(i + 2) % 3], nullptr};
+    const SnappedVertex from{p.x[(i + 1) % 3], p.y[(i + 1) % 3], nullptr};
+    const SnappedVertex to{p.x[(i + 2) % 3], p.y[(i + 2) % 3], nullptr};
     const int64_t dx = to.x - from.x, dy = to.y - from.y;
     t.stepX[i] = -dy * S;
     t.stepY[i] = dx * S;
@@ -103,7 +101,7 @@ SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const 
 SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const SnappedVertex& b,
                           const SnappedVertex& c, uint32_t primitiveId,
                           std::vector<PackedTriangle>& triangles, std::vector<float>& varyings) {
-  FixedVertex v[3] = {a, b, c};
+  SnappedVertex v[3] = {a, b, c};
 
   // Facing: GL's area (equation 14.8) is computed with y up; with y down the
   // sign flips, so a counter-clockwise triangle on screen has negative area2.
@@ -126,7 +124,7 @@ SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const
     std::swap(v[1], v[2]);
     area2 = -area2;
   }
-  auto lexLess = [](const FixedVertex& p, const FixedVertex& q) {
+  auto lexLess = [](const SnappedVertex& p, const SnappedVertex& q) {
     return p.y < q.y || (p.y == q.y && p.x < q.x);
   };
   const int first = lexLess(v[1], v[0]) ? (lexLess(v[2], v[1]) ? 2 : 1) : (lexLess(v[2], v[0]) ? 2 : 0);

@@ -14,9 +14,9 @@ struct Fragment {
   int64_t edge[3];  // unbiased edge function values (barycentric numerators)
 };
 
-// The depth plane at a row, then at a pixel of that row. Both paths below
-// evaluate exactly these two expressions, so they agree bit for bit, and
-// neither depends on where a tile starts.
+// The depth plane at a row, then at a pixel of that row (clamped). Every
+// loop below evaluates exactly these two, so they agree bit for bit, and
+// none depends on where a tile starts.
 double rowDepth(const SetupTriangle& t, int y) {
   return t.depthAtV0 + t.dDepthDy * ((y + double(kPixelCenterOffset)) - t.y0);
 }
@@ -31,8 +31,12 @@ float clampDepth(const DrawExecution& draw, double planeDepth) {
   return std::clamp(depth, 0.0f, 1.0f);
 }
 
+float depthInRow(const DrawExecution& draw, const SetupTriangle& t, double row, int x) {
+  return clampDepth(draw, row + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
+}
+
 float fragmentDepth(const DrawExecution& draw, const SetupTriangle& t, int x, int y) {
-  return clampDepth(draw, rowDepth(t, y) + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
+  return depthInRow(draw, t, rowDepth(t, y), x);
 }
 
 // Perspective-correct varyings (GL 4.5 §14.6.1 equation 14.9): weights are
@@ -193,7 +197,7 @@ void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first,
   const double row = rowDepth(t, y);
   uint64_t passed = 0;
   for (int x = first; x <= last; ++x) {
-    const float depth = clampDepth(draw, row + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
+    const float depth = depthInRow(draw, t, row, x);
     if (compare<float>(Func, depth, depthRow[x])) {
       if (write) depthRow[x] = depth;
       ++passed;
@@ -226,7 +230,7 @@ void stencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, i
     bool depthPass = true;
     float depth = 0.0f;
     if (depthOn) {
-      depth = clampDepth(draw, row + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
+      depth = depthInRow(draw, t, row, x);
       depthPass = compare<float>(depthState.func, depth, depthRow[x]);
     }
     const uint8_t updated = applyStencilOp(depthPass ? face.depthPass : face.depthFail, face, stored);
@@ -266,7 +270,7 @@ void wrappingStencilSpan(const DrawExecution& draw, const SetupTriangle& t, int 
   const double row = rowDepth(t, y);
   uint64_t passed = 0, writes = 0;
   for (int x = first; x <= last; ++x) {
-    const float depth = clampDepth(draw, row + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
+    const float depth = depthInRow(draw, t, row, x);
     const bool pass = compare<float>(Func, depth, depthRow[x]);
     const uint8_t stored = stencilRow[x];
     const uint8_t stepped = uint8_t(stored + (pass ? passStep : failStep));
@@ -355,27 +359,13 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
       }
     }
   };
-  if (yb - ya < kBandRows && xb - xa < kBandRows) {
-    // A small triangle: its rows are found by stepping the edge functions
-    // across them, cheaper than classifying its one band and dividing.
-    for (int y = ya; y <= yb; ++y) {
-      int64_t e[3];
-      for (int i = 0; i < 3; ++i) e[i] = biasedEdge(t, i, xa, y);
-      int first = xb + 1, last = xa - 1;
-      for (int x = xa; x <= xb; ++x) {
-        const bool covered = (e[0] | e[1] | e[2]) >= 0;
-        first = covered && first > xb ? x : first;
-        last = covered ? x : last;
-        for (int i = 0; i < 3; ++i) e[i] += t.stepX[i];
-      }
-      if (first <= last) span(y, first, last);
-    }
-    return;
-  }
+  // A small triangle is one band: classifying it would cost more than the
+  // divisions it could save, so all three edges are tested in its rows.
+  const bool small = yb - ya < kBandRows && xb - xa < kBandRows;
   for (int bandY = ya; bandY <= yb; bandY += kBandRows) {
     const int bandEnd = std::min(yb, bandY + kBandRows - 1);
-    unsigned partialEdges = 0;
-    if (!classifyBand(t, xa, xb, bandY, bandEnd, partialEdges)) continue;
+    unsigned partialEdges = 0b111;
+    if (!small && !classifyBand(t, xa, xb, bandY, bandEnd, partialEdges)) continue;
     for (int y = bandY; y <= bandEnd; ++y) {
       int first = xa, last = xb;
       if (!partialEdges || coveredSpan(t, xa, xb, y, partialEdges, first, last)) span(y, first, last);

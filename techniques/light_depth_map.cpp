@@ -111,16 +111,6 @@ std::vector<glm::vec3> intersectionCorners(const Hexahedron& a, const Hexahedron
   return points;
 }
 
-// Window coordinates of a clip-space point (conventions.h: row 0 at the top).
-MapPoint windowPoint(const glm::vec4& clip, int size) {
-  const glm::vec3 ndc = glm::vec3(clip) / clip.w;
-  MapPoint point;
-  point.x = (ndc.x * 0.5f + 0.5f) * float(size);
-  point.y = (0.5f - ndc.y * 0.5f) * float(size);
-  point.depth = ndc.z * 0.5f + 0.5f;
-  return point;
-}
-
 }  // namespace
 
 LightView fitLightView(const Scene& scene, const Light& light, int mapSize) {
@@ -280,6 +270,15 @@ void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items
   } else {
     map.caster.clear();
   }
+}
+
+MapPoint windowPoint(const glm::vec4& clip, int size) {
+  const glm::vec3 ndc = glm::vec3(clip) / clip.w;
+  MapPoint point;
+  point.x = (ndc.x * 0.5f + 0.5f) * float(size);
+  point.y = (0.5f - ndc.y * 0.5f) * float(size);
+  point.depth = ndc.z * 0.5f + 0.5f;
+  return point;
 }
 
 std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& pWorld) {

@@ -84,6 +84,10 @@ struct MapPoint {
   float depth = 0.0f;
 };
 std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& pWorld);
+// The map point of a light-clip position (w > 0), without the frustum test:
+// what toMap computes once the point is in the light's clip space (a
+// shader's interpolated light-clip varying).
+MapPoint windowPoint(const glm::vec4& clip, int size);
 
 // The texel a map point falls in (GL NEAREST); a point on the map's right or
 // bottom edge takes the last column or row.

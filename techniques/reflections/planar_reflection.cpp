@@ -261,7 +261,7 @@ void reflectByGeometry(RenderContext& context, const FrameRequest& request, cons
     rasterizer.finish();
     stencil.assign(gbuffer.stencil().begin(), gbuffer.stencil().end());
 
-    Frame& view = context.scratchFrame("planar-reflection-level-" + std::to_string(level));
+    Frame& view = context.scratch<Frame>("planar-reflection-level-" + std::to_string(level));
     frameFromGBuffer(rasterizer, gbuffer, int(request.lights.size()), view);
     shadows.apply(rasterizer, view);
     shadeLambert(rasterizer, gbuffer, request.lights, view);
@@ -299,7 +299,7 @@ void reflectByCamera(RenderContext& context, const FrameRequest& request, const 
   std::array<uint32_t, 256> count{};
   for (const uint8_t value : mainStencil) ++count[value];
   const int width = request.width;
-  Frame& view = context.scratchFrame("planar-reflection-view-" + std::to_string(s.depth));
+  Frame& view = context.scratch<Frame>("planar-reflection-view-" + std::to_string(s.depth));
   for (size_t k = 0; k < s.mirrors.size(); ++k) {
     const uint8_t value = s.stencil.value(0, k);
     if (count[value] == 0) continue;
@@ -336,7 +336,7 @@ void PlanarReflectionTechnique::render(RenderContext& context, const FrameReques
   // Step 2: what every mirror pixel reflects.
   const size_t pixels = size_t(request.width) * size_t(request.height);
   std::vector<glm::vec4>& reflection =
-      context.scratchFrame("planar-reflection-result-" + std::to_string(s.depth)).reflection;
+      context.scratch<Frame>("planar-reflection-result-" + std::to_string(s.depth)).reflection;
   reflection.assign(pixels, glm::vec4(0.0f));
   if (s.method == Method::Geometry) {
     reflectByGeometry(context, request, s, items, mainStencil, reflection);

@@ -80,6 +80,9 @@ TEST(BoxFieldScene, SizedByTriangleCount) {
   for (const int64_t wanted : {24, 10000, 40000, 1000000}) {
     const std::optional<Scene> scene = makeBuiltinScene("boxes:" + std::to_string(wanted));
     ASSERT_TRUE(scene) << wanted;
+    // The grid is near-square: rows are rounded, so up to half a row of
+    // boxes (sqrt(N / 12) / 2 boxes of 12 triangles) more or fewer; 2 % of
+    // N plus 40 boxes holds that for every N here.
     const double got = double(scene->triangleCount());
     EXPECT_NEAR(got, double(wanted), 0.02 * double(wanted) + 12 * 40) << wanted;
     EXPECT_EQ(scene->triangleCount() % 12, 0u);

@@ -24,11 +24,8 @@ Planes planesOf(const raster::Framebuffer& target) {
 // down, texel centres at +0.5) with the receiver bias: what the GLSL shader
 // computes as (s, t, ref) with t = 1 - y / size.
 MapPoint biasedMapPoint(const glm::vec4& pLightClip, int size) {
-  const glm::vec3 ndc = glm::vec3(pLightClip) / pLightClip.w;
-  MapPoint point;
-  point.x = (ndc.x * 0.5f + 0.5f) * float(size);
-  point.y = (0.5f - ndc.y * 0.5f) * float(size);
-  point.depth = ndc.z * 0.5f + 0.5f - kReceiverBias;
+  MapPoint point = windowPoint(pLightClip, size);
+  point.depth -= kReceiverBias;
   return point;
 }
 
