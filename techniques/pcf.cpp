@@ -51,36 +51,52 @@ int samplesParameter(const ParameterSet& parameters) {
   return int(samples);
 }
 
-// Sums of weighted comparisons, and the heaviest occluding one's caster.
+// Sums of weighted comparisons, and the heaviest occluding one's caster
+// (tracked only for a map that records casters: otherwise it stays -1).
 struct Comparisons {
   float litWeight = 0.0f, totalWeight = 0.0f;
   float casterWeight = 0.0f;
   int32_t caster = -1;
 
+  template <bool TrackCaster>
   void add(const LightDepthMap& map, int tx, int ty, float weight, float depth) {
     // CLAMP_TO_EDGE.
     tx = std::clamp(tx, 0, map.size - 1);
     ty = std::clamp(ty, 0, map.size - 1);
     totalWeight += weight;
-    if (depth <= map.depthAt(tx, ty)) {
-      litWeight += weight;
-    } else if (weight > casterWeight) {
-      casterWeight = weight;
-      caster = map.casterAt(tx, ty);
+    const bool lit = depth <= map.depthAt(tx, ty);
+    // Adding +0 for an occluded tap leaves the sum's bits as skipping it
+    // would (the sum starts at +0 and weights are never negative), without a
+    // branch that mispredicts along every shadow edge.
+    litWeight += lit ? weight : 0.0f;
+    if constexpr (TrackCaster) {
+      if (!lit && weight > casterWeight) {
+        casterWeight = weight;
+        caster = map.casterAt(tx, ty);
+      }
     }
   }
 };
 
 // One GL LINEAR depth comparison at continuous texel coordinates (x, y).
+template <bool TrackCaster>
 void addBilinearTap(const LightDepthMap& map, float x, float y, float depth, Comparisons& sums) {
   const float u = x - 0.5f, v = y - 0.5f;
   const float i0 = std::floor(u), j0 = std::floor(v);
   const float a = u - i0, b = v - j0;
   const int i = int(i0), j = int(j0);
-  sums.add(map, i, j, (1.0f - a) * (1.0f - b), depth);
-  sums.add(map, i + 1, j, a * (1.0f - b), depth);
-  sums.add(map, i, j + 1, (1.0f - a) * b, depth);
-  sums.add(map, i + 1, j + 1, a * b, depth);
+  sums.add<TrackCaster>(map, i, j, (1.0f - a) * (1.0f - b), depth);
+  sums.add<TrackCaster>(map, i + 1, j, a * (1.0f - b), depth);
+  sums.add<TrackCaster>(map, i, j + 1, (1.0f - a) * b, depth);
+  sums.add<TrackCaster>(map, i + 1, j + 1, a * b, depth);
+}
+
+template <bool TrackCaster>
+Comparisons compareTaps(const LightDepthMap& map, const MapPoint& point, const PcfFilter& filter) {
+  Comparisons sums;
+  for (const glm::vec2& offset : filter.offsetsTexels)
+    addBilinearTap<TrackCaster>(map, point.x + offset.x, point.y + offset.y, point.depth, sums);
+  return sums;
 }
 
 }  // namespace
@@ -132,9 +148,8 @@ PcfFilter pcfFilterFrom(const ParameterSet& parameters) {
 }
 
 ShadowSample pcfSample(const LightDepthMap& map, const MapPoint& point, const PcfFilter& filter) {
-  Comparisons sums;
-  for (const glm::vec2& offset : filter.offsetsTexels)
-    addBilinearTap(map, point.x + offset.x, point.y + offset.y, point.depth, sums);
+  const Comparisons sums =
+      map.caster.empty() ? compareTaps<false>(map, point, filter) : compareTaps<true>(map, point, filter);
   // Same summation order for both sums: all lit gives exactly 1, none 0,
   // and the ratio never exceeds 1 (rounded sums are monotone).
   const float visibility = sums.totalWeight > 0.0f ? sums.litWeight / sums.totalWeight : 1.0f;
