@@ -71,7 +71,7 @@ void countSetup(SetupResult result, RasterStats& stats) {
 }
 
 // Stages 2 and 3 for the triangles of one chunk, then stage 4 for the chunk.
-void setupChunk(const DrawWork& work, const TileGrid& grid, Chunk& chunk) {
+void setupChunk(const DrawWork& work, const TileGrid& grid, bool binByBounds, Chunk& chunk) {
   const ClipContext& clip = work.exec.setup.clip;
   chunk.triangles.reserve(chunk.triangleCount);
   chunk.varyings.reserve(size_t(chunk.triangleCount) * 3 * size_t(work.call.varyingCount));
@@ -123,7 +123,7 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, Chunk& chunk) {
                  chunk.stats);
     }
   }
-  binChunk(grid, chunk.triangles, chunk.bins);
+  binChunk(grid, chunk.triangles, binByBounds, chunk.bins);
 }
 
 // --debug-pixel: the pixel's buffers before and after each triangle.
@@ -217,8 +217,10 @@ void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vecto
     w.exec.call = &w.call;
     w.exec.setup = makeSetupContext(w.call.state, w.call.varyingCount, fb.width(), fb.height());
     const DepthRange& range = w.call.state.depthRange;
-    w.exec.depthClampMin = std::min(range.nearValue, range.farValue);
-    w.exec.depthClampMax = std::max(range.nearValue, range.farValue);
+    if (w.exec.setup.clip.depthClamp) {
+      w.exec.depthClampMin = std::min(range.nearValue, range.farValue);
+      w.exec.depthClampMax = std::max(range.nearValue, range.farValue);
+    }
     const size_t corners = w.call.indices.empty() ? w.call.vertexCount : w.call.indices.size();
     w.triangleCount = uint32_t(corners / 3);
     w.vertices.resize(w.call.vertexCount);
@@ -263,13 +265,13 @@ void shadeAllVertices(WorkerPool& pool, std::span<DrawWork> draws) {
 }
 
 // Stages 2 to 4: clip, set up and bin, in parallel over chunks.
-void setupAllChunks(WorkerPool& pool, std::span<DrawWork> draws, const TileGrid& grid) {
+void setupAllChunks(WorkerPool& pool, std::span<DrawWork> draws, const TileGrid& grid, bool binByBounds) {
   std::vector<Task> tasks;
   for (size_t d = 0; d < draws.size(); ++d)
     for (uint32_t c = 0; c < draws[d].chunkCount; ++c) tasks.push_back({d, c});
   pool.parallelFor(tasks.size(), [&](size_t t) {
     DrawWork& w = draws[tasks[t].draw];
-    setupChunk(w, grid, w.chunks[tasks[t].index]);
+    setupChunk(w, grid, binByBounds, w.chunks[tasks[t].index]);
   });
 }
 
@@ -328,7 +330,8 @@ void Rasterizer::finish() {
 
   WorkerPool& pool = impl_->pool;
   shadeAllVertices(pool, draws);
-  setupAllChunks(pool, draws, grid);
+  // The reference path and the debug trace see every triangle of the bounds.
+  setupAllChunks(pool, draws, grid, config_.referencePath || config_.debugPixelX >= 0);
   std::vector<RasterStats> tileStats(size_t(grid.tileCount()));
   pool.parallelFor(size_t(grid.tileCount()), [&](size_t tile) {
     renderTile(int(tile), draws, grid, fb, config_, batch_, tileStats[tile], debugLog_);

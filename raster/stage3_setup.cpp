@@ -57,20 +57,33 @@ SnappedVertex snapToFixedPoint(const WindowVertex& w) {
   return SnappedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), &w};
 }
 
-SetupTriangle unpack(const PackedTriangle& p) {
+EdgeFunctions edgeFunctions(const PackedTriangle& p) {
   // Edge i runs from vertex i+1 to vertex i+2:
   // E(q) = (x1 - x0)(q_y - y0) - (y1 - y0)(q_x - x0), with the sample point
   // q = (S x + S/2, S y + S/2) of pixel (x, y) expanded into steps and offset.
   constexpr int64_t S = kSubpixelScale, half = kSubpixelScale / 2;
-  SetupTriangle t;
+  EdgeFunctions e;
   for (int i = 0; i < 3; ++i) {
     const SnappedVertex from{p.x[(i + 1) % 3], p.y[(i + 1) % 3], nullptr};
     const SnappedVertex to{p.x[(i + 2) % 3], p.y[(i + 2) % 3], nullptr};
     const int64_t dx = to.x - from.x, dy = to.y - from.y;
-    t.stepX[i] = -dy * S;
-    t.stepY[i] = dx * S;
-    t.offset[i] = dx * (half - from.y) - dy * (half - from.x);
-    t.bias[i] = isTopLeft(from, to) ? 0 : 1;
+    e.stepX[i] = -dy * S;
+    e.stepY[i] = dx * S;
+    e.offset[i] = dx * (half - from.y) - dy * (half - from.x);
+    e.bias[i] = isTopLeft(from, to) ? 0 : 1;
+  }
+  return e;
+}
+
+SetupTriangle unpack(const PackedTriangle& p) {
+  constexpr int64_t S = kSubpixelScale;
+  SetupTriangle t;
+  const EdgeFunctions e = edgeFunctions(p);
+  for (int i = 0; i < 3; ++i) {
+    t.stepX[i] = e.stepX[i];
+    t.stepY[i] = e.stepY[i];
+    t.offset[i] = e.offset[i];
+    t.bias[i] = e.bias[i];
   }
   t.area2 = (int64_t(p.x[1]) - p.x[0]) * (int64_t(p.y[2]) - p.y[0]) -
             (int64_t(p.y[1]) - p.y[0]) * (int64_t(p.x[2]) - p.x[0]);

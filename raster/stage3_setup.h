@@ -54,6 +54,13 @@ struct PackedTriangle {
   bool frontFacing;
 };
 
+// SetupTriangle's edge functions and biases, rebuilt from the vertices.
+struct EdgeFunctions {
+  int64_t stepX[3], stepY[3], offset[3];
+  int32_t bias[3];
+};
+EdgeFunctions edgeFunctions(const PackedTriangle& packed);
+
 // The edge functions, bias and depth plane origin rebuilt from the vertices,
 // exactly as setup computes them.
 SetupTriangle unpack(const PackedTriangle& packed);

@@ -1,5 +1,7 @@
 #include "raster/stage4_bin.h"
 
+#include <algorithm>
+
 namespace sl::raster {
 
 TileGrid makeTileGrid(int width, int height, int tileSize) {
@@ -12,14 +14,41 @@ TileGrid makeTileGrid(int width, int height, int tileSize) {
   return grid;
 }
 
-void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles, ChunkBins& bins) {
+namespace {
+
+// Whether one edge leaves every pixel centre of [x0, x1] x [y0, y1] outside:
+// the edge function is affine, so its largest value there is at the corner
+// its steps point to.
+bool edgeExcludes(const EdgeFunctions& e, int i, int x0, int x1, int y0, int y1) {
+  const int64_t x = e.stepX[i] > 0 ? x1 : x0, y = e.stepY[i] > 0 ? y1 : y0;
+  return e.stepX[i] * x + e.stepY[i] * y + e.offset[i] - e.bias[i] < 0;
+}
+
+}  // namespace
+
+void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles, bool byBounds, ChunkBins& bins) {
   const int tiles = grid.tileCount();
+  const int size = grid.tileSize;
   bins.offsets.assign(size_t(tiles) + 1, 0);
   auto forEachTile = [&](const PackedTriangle& t, auto&& visit) {
-    const int tx0 = t.minX / grid.tileSize, tx1 = t.maxX / grid.tileSize;
-    const int ty0 = t.minY / grid.tileSize, ty1 = t.maxY / grid.tileSize;
-    for (int ty = ty0; ty <= ty1; ++ty)
-      for (int tx = tx0; tx <= tx1; ++tx) visit(ty * grid.tilesX + tx);
+    const int tx0 = t.minX / size, tx1 = t.maxX / size;
+    const int ty0 = t.minY / size, ty1 = t.maxY / size;
+    if (byBounds || (tx0 == tx1 && ty0 == ty1)) {
+      for (int ty = ty0; ty <= ty1; ++ty)
+        for (int tx = tx0; tx <= tx1; ++tx) visit(ty * grid.tilesX + tx);
+      return;
+    }
+    const EdgeFunctions e = edgeFunctions(t);
+    for (int ty = ty0; ty <= ty1; ++ty) {
+      const int y0 = std::max(t.minY, ty * size), y1 = std::min(t.maxY, ty * size + size - 1);
+      for (int tx = tx0; tx <= tx1; ++tx) {
+        const int x0 = std::max(t.minX, tx * size), x1 = std::min(t.maxX, tx * size + size - 1);
+        if (edgeExcludes(e, 0, x0, x1, y0, y1) || edgeExcludes(e, 1, x0, x1, y0, y1) ||
+            edgeExcludes(e, 2, x0, x1, y0, y1))
+          continue;
+        visit(ty * grid.tilesX + tx);
+      }
+    }
   };
   // Count, prefix-sum, then fill in triangle order: a stable counting sort.
   for (const PackedTriangle& t : triangles) forEachTile(t, [&](int tile) { ++bins.offsets[size_t(tile) + 1]; });

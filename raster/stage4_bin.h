@@ -1,5 +1,9 @@
 // Stage 4: binning. Each set-up triangle is listed in every screen tile its
-// pixel bounds overlap. Triangles are set up in fixed-size chunks (in
+// pixel bounds overlap, less the tiles one of its edges excludes whole: the
+// long slivers of shadow volumes and the large triangles of walls have
+// bounds full of tiles they never touch, and each would cost the tile loop
+// a pass over its bands to find that out (hierarchical rejection, as in
+// Greene 96, "Hierarchical Polygon Tiling with Coverage Masks"). Triangles are set up in fixed-size chunks (in
 // parallel); each chunk sorts its own triangles into tiles with a stable
 // counting sort, so a tile that walks the chunks in order sees its triangles
 // in submission order, however the chunks were scheduled.
@@ -28,6 +32,8 @@ struct ChunkBins {
   std::vector<uint32_t> entries;
 };
 
-void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles, ChunkBins& bins);
+// byBounds: every tile of the bounds, none rejected (the reference path, and
+// the debug pixel's trace of every triangle whose bounds hold the pixel).
+void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles, bool byBounds, ChunkBins& bins);
 
 }  // namespace sl::raster

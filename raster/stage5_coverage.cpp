@@ -22,12 +22,12 @@ double rowDepth(const SetupTriangle& t, int y) {
 }
 
 float clampDepth(const DrawExecution& draw, double planeDepth) {
-  float depth = float(planeDepth);
-  // Depth clamp clamps to the depth range (GL 4.5 §13.7). The depth buffer
-  // is DEPTH_COMPONENT32F as ARB_depth_buffer_float defines it (values in
-  // [0, 1], unlike NV_depth_buffer_float's unclamped range), so the offset
+  // Depth clamp clamps to the depth range (GL 4.5 §13.7); without it the
+  // range is (-inf, inf), which changes no value, NaN included. The depth
+  // buffer is DEPTH_COMPONENT32F as ARB_depth_buffer_float defines it (values
+  // in [0, 1], unlike NV_depth_buffer_float's unclamped range), so the offset
   // depth is clamped to [0, 1] before the test and the write.
-  if (draw.setup.clip.depthClamp) depth = std::clamp(depth, draw.depthClampMin, draw.depthClampMax);
+  const float depth = std::clamp(float(planeDepth), draw.depthClampMin, draw.depthClampMax);
   return std::clamp(depth, 0.0f, 1.0f);
 }
 
@@ -41,19 +41,28 @@ float fragmentDepth(const DrawExecution& draw, const SetupTriangle& t, int x, in
 
 // Perspective-correct varyings (GL 4.5 §14.6.1 equation 14.9): weights are
 // the screen-space barycentrics divided by each vertex's w, renormalised.
-void interpolateVaryings(const DrawExecution& draw, const SetupTriangle& t, const float* vertexVaryings,
-                         const Fragment& f, float* out) {
-  const double invArea = t.invArea2;
+// The weights of a fragment, from its unbiased edge values:
+struct PerspectiveWeights {
   double b[3];
+  double norm;  // 1 / (b[0] + b[1] + b[2])
+};
+
+PerspectiveWeights perspectiveWeights(const SetupTriangle& t, const int64_t* edge) {
+  PerspectiveWeights w;
   double sum = 0.0;
   for (int i = 0; i < 3; ++i) {
-    b[i] = double(f.edge[i]) * invArea * double(t.invW[i]);
-    sum += b[i];
+    w.b[i] = double(edge[i]) * t.invArea2 * double(t.invW[i]);
+    sum += w.b[i];
   }
-  const double norm = 1.0 / sum;
-  const int n = draw.call->varyingCount;
+  w.norm = 1.0 / sum;
+  return w;
+}
+
+// ... and the n varyings they weight.
+void interpolateVaryings(const PerspectiveWeights& w, const float* vertexVaryings, int n, float* out) {
   for (int k = 0; k < n; ++k) {
-    out[k] = float((b[0] * vertexVaryings[k] + b[1] * vertexVaryings[n + k] + b[2] * vertexVaryings[2 * n + k]) * norm);
+    out[k] = float((w.b[0] * vertexVaryings[k] + w.b[1] * vertexVaryings[n + k] + w.b[2] * vertexVaryings[2 * n + k]) *
+                   w.norm);
   }
 }
 
@@ -70,7 +79,7 @@ void processFragment(const DrawExecution& draw, const SetupTriangle& t, const fl
   bool shaded = false;
   auto runShader = [&]() -> bool {
     float varyings[kMaxVaryings];
-    interpolateVaryings(draw, t, vertexVaryings, f, varyings);
+    interpolateVaryings(perspectiveWeights(t, f.edge), vertexVaryings, call.varyingCount, varyings);
     FragmentIn in{f.x, f.y, depth, t.frontFacing, t.primitiveId, varyings};
     shaded = true;
     return call.fragmentShader(in, out);
@@ -191,34 +200,40 @@ bool coveredSpan(const SetupTriangle& t, int xa, int xb, int y, unsigned partial
 }
 
 // Depth-only fragments (no shader to run, no stencil): the shadow-map pass.
-template <CompareFunc Func>
-void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, bool write,
-                   float* depthRow, RasterStats& stats) {
+// Branch-free, so the compiler vectorises it: a failed test stores back the
+// value it read (the tile is this worker's alone), and the counts are summed
+// in 32 bits over a span of at most a tile's width.
+template <CompareFunc Func, bool WriteDepth>
+void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
+                   RasterStats& stats) {
   const double row = rowDepth(t, y);
-  uint64_t passed = 0;
+  uint32_t passed = 0;
   for (int x = first; x <= last; ++x) {
     const float depth = depthInRow(draw, t, row, x);
-    if (compare<float>(Func, depth, depthRow[x])) {
-      if (write) depthRow[x] = depth;
-      ++passed;
-    }
+    const float stored = depthRow[x];
+    const bool pass = compare<float>(Func, depth, stored);
+    if constexpr (WriteDepth) depthRow[x] = pass ? depth : stored;
+    passed += pass;
   }
   stats.fragmentsPassed += passed;
 }
 
-// Fragments without a shader to run and with the stencil test on (the
-// stencil passes of shadow volumes and mirrors): processFragment's stencil
-// test, depth test, stencil update and depth write, in the same order, over a
-// span, without the per-pixel edge values only a shader's varyings need.
-void stencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, bool depthOn,
-                 Framebuffer& fb, RasterStats& stats) {
+// The early tests of a span with the stencil test on: processFragment's
+// stencil test, depth test, stencil update and depth write, in the same
+// order, without the per-pixel edge values only a shader's varyings need.
+// Shader-less, it is the stencil passes of shadow volumes and mirrors; with
+// `passingX`, the columns and depths that passed are kept for shadedSpan.
+// Returns how many passed.
+int stencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, bool depthOn,
+                Framebuffer& fb, RasterStats& stats, int* passingX = nullptr, float* passingDepth = nullptr) {
   const DepthState& depthState = draw.call->state.depth;
   const StencilFace& face = t.frontFacing ? draw.call->state.stencil.front : draw.call->state.stencil.back;
   const size_t rowStart = fb.pixelIndex(0, y);
   uint8_t* stencilRow = fb.stencil().data() + rowStart;
   float* depthRow = depthOn ? fb.depth().data() + rowStart : nullptr;
   const double row = rowDepth(t, y);
-  uint64_t passed = 0, writes = 0;
+  int passed = 0;
+  uint64_t writes = 0;
   for (int x = first; x <= last; ++x) {
     const uint8_t stored = stencilRow[x];
     if (!stencilTest(face, stored)) {
@@ -229,19 +244,81 @@ void stencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, i
     }
     bool depthPass = true;
     float depth = 0.0f;
-    if (depthOn) {
-      depth = depthInRow(draw, t, row, x);
-      depthPass = compare<float>(depthState.func, depth, depthRow[x]);
-    }
+    if (depthOn || passingX) depth = depthInRow(draw, t, row, x);
+    if (depthOn) depthPass = compare<float>(depthState.func, depth, depthRow[x]);
     const uint8_t updated = applyStencilOp(depthPass ? face.depthPass : face.depthFail, face, stored);
     writes += updated != stored;
     stencilRow[x] = updated;
     if (!depthPass) continue;
     if (depthOn && depthState.writeMask) depthRow[x] = depth;
+    if (passingX) {
+      passingX[passed] = x;
+      passingDepth[passed] = depth;
+    }
     ++passed;
   }
-  stats.fragmentsPassed += passed;
+  stats.fragmentsPassed += uint64_t(passed);
   stats.stencilWrites += writes;
+  return passed;
+}
+
+// Shaded fragments with early tests (every technique's camera pass, and the
+// mirrors' stencil-masked passes): processFragment's tests, varyings, shader
+// and color write, as sweeps over the span. The first runs the tests and
+// keeps the columns that passed; the next interpolate their varyings; the
+// last runs the shader on each. The pixels of a span are distinct, so
+// testing all before shading any gives processFragment's bytes. Sweeps of
+// independent fragments, rather than one fragment's dependent chain after
+// another, let the core overlap them: the peer's camera pass took 25 % less.
+void shadedSpan(const DrawExecution& draw, const SetupTriangle& t, const float* vertexVaryings, int first, int last,
+                int y, bool stencilOn, bool depthOn, Framebuffer& fb, RasterStats& stats) {
+  const DrawCall& call = *draw.call;
+  const RenderState& state = call.state;
+  const size_t rowStart = fb.pixelIndex(0, y);
+  int passingX[kMaxTileSize];
+  float passingDepth[kMaxTileSize];
+  int passing = 0;
+  if (stencilOn) {
+    passing = stencilSpan(draw, t, first, last, y, depthOn, fb, stats, passingX, passingDepth);
+  } else {
+    const double row = rowDepth(t, y);
+    float* depthRow = depthOn ? fb.depth().data() + rowStart : nullptr;
+    const bool write = depthOn && state.depth.writeMask;
+    for (int x = first; x <= last; ++x) {
+      const float depth = depthInRow(draw, t, row, x);
+      if (depthOn && !compare<float>(state.depth.func, depth, depthRow[x])) continue;
+      if (write) depthRow[x] = depth;
+      passingX[passing] = x;
+      passingDepth[passing++] = depth;
+    }
+    stats.fragmentsPassed += uint64_t(passing);
+  }
+
+  const int targets = fb.colorTargetCount();
+  const bool plainWrite = !state.blend.enabled && state.colorMask.r && state.colorMask.g && state.colorMask.b &&
+                          state.colorMask.a;
+  int64_t rowEdge[3];
+  for (int i = 0; i < 3; ++i) rowEdge[i] = t.stepY[i] * y + t.offset[i];
+  const int n = call.varyingCount;
+  PerspectiveWeights weights[kMaxTileSize];
+  for (int k = 0; k < passing; ++k) {
+    int64_t edge[3];
+    for (int i = 0; i < 3; ++i) edge[i] = t.stepX[i] * passingX[k] + rowEdge[i];
+    weights[k] = perspectiveWeights(t, edge);
+  }
+  float varyings[kMaxTileSize * kMaxVaryings];
+  for (int k = 0; k < passing; ++k) interpolateVaryings(weights[k], vertexVaryings, n, varyings + size_t(k) * size_t(n));
+  for (int k = 0; k < passing; ++k) {
+    const int x = passingX[k];
+    const FragmentIn in{x, y, passingDepth[k], t.frontFacing, t.primitiveId, varyings + size_t(k) * size_t(n)};
+    FragmentOut out;
+    call.fragmentShader(in, out);  // cannot discard: shaderMayDiscard is false
+    for (int target = 0; target < targets; ++target) {
+      glm::vec4& dst = fb.color(target)[rowStart + size_t(x)];
+      dst = plainWrite ? out.color[size_t(target)]
+                       : applyColorMask(state.colorMask, blend(state.blend, out.color[size_t(target)], dst), dst);
+    }
+  }
 }
 
 // The stencil step of an op that adds to the stored value modulo 256, or
@@ -260,24 +337,24 @@ std::optional<uint8_t> wrappingStep(StencilOp op, const StencilFace& face) {
 // depth outcomes wrap the count by a constant (z-pass and z-fail, each face).
 // stencilSpan's result, branch-free: the depth test picks one of two steps,
 // added under the write mask, exactly as applyStencilOp computes it.
-template <CompareFunc Func>
+template <CompareFunc Func, bool WriteDepth>
 void wrappingStencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, uint8_t passStep,
                          uint8_t failStep, uint8_t writeMask, Framebuffer& fb, RasterStats& stats) {
   const size_t rowStart = fb.pixelIndex(0, y);
   uint8_t* stencilRow = fb.stencil().data() + rowStart;
   float* depthRow = fb.depth().data() + rowStart;
-  const bool writeDepth = draw.call->state.depth.writeMask;
   const double row = rowDepth(t, y);
-  uint64_t passed = 0, writes = 0;
+  uint32_t passed = 0, writes = 0;
   for (int x = first; x <= last; ++x) {
     const float depth = depthInRow(draw, t, row, x);
-    const bool pass = compare<float>(Func, depth, depthRow[x]);
+    const float storedDepth = depthRow[x];
+    const bool pass = compare<float>(Func, depth, storedDepth);
     const uint8_t stored = stencilRow[x];
     const uint8_t stepped = uint8_t(stored + (pass ? passStep : failStep));
     const uint8_t updated = uint8_t((stored & ~writeMask) | (stepped & writeMask));
     writes += updated != stored;
     stencilRow[x] = updated;
-    if (pass && writeDepth) depthRow[x] = depth;
+    if constexpr (WriteDepth) depthRow[x] = pass ? depth : storedDepth;
     passed += pass;
   }
   stats.fragmentsPassed += passed;
@@ -286,36 +363,34 @@ void wrappingStencilSpan(const DrawExecution& draw, const SetupTriangle& t, int 
 
 using WrappingStencilSpanFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, uint8_t, uint8_t,
                                        uint8_t, Framebuffer&, RasterStats&);
+using DepthOnlySpanFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, float*, RasterStats&);
 
-WrappingStencilSpanFn wrappingStencilSpanFor(CompareFunc func) {
+// The span loop of a depth function and depth write mask, each a
+// compile-time constant of its loop.
+template <template <CompareFunc, bool> class Loop>
+auto spanLoopFor(CompareFunc func, bool writeDepth) {
+  auto pick = [writeDepth]<CompareFunc Func>() { return writeDepth ? Loop<Func, true>::fn : Loop<Func, false>::fn; };
   switch (func) {
-    case CompareFunc::Never: return wrappingStencilSpan<CompareFunc::Never>;
-    case CompareFunc::Less: return wrappingStencilSpan<CompareFunc::Less>;
-    case CompareFunc::Equal: return wrappingStencilSpan<CompareFunc::Equal>;
-    case CompareFunc::LessEqual: return wrappingStencilSpan<CompareFunc::LessEqual>;
-    case CompareFunc::Greater: return wrappingStencilSpan<CompareFunc::Greater>;
-    case CompareFunc::NotEqual: return wrappingStencilSpan<CompareFunc::NotEqual>;
-    case CompareFunc::GreaterEqual: return wrappingStencilSpan<CompareFunc::GreaterEqual>;
-    case CompareFunc::Always: return wrappingStencilSpan<CompareFunc::Always>;
+    case CompareFunc::Never: return pick.template operator()<CompareFunc::Never>();
+    case CompareFunc::Less: return pick.template operator()<CompareFunc::Less>();
+    case CompareFunc::Equal: return pick.template operator()<CompareFunc::Equal>();
+    case CompareFunc::LessEqual: return pick.template operator()<CompareFunc::LessEqual>();
+    case CompareFunc::Greater: return pick.template operator()<CompareFunc::Greater>();
+    case CompareFunc::NotEqual: return pick.template operator()<CompareFunc::NotEqual>();
+    case CompareFunc::GreaterEqual: return pick.template operator()<CompareFunc::GreaterEqual>();
+    case CompareFunc::Always: break;
   }
-  return wrappingStencilSpan<CompareFunc::Always>;
+  return pick.template operator()<CompareFunc::Always>();
 }
 
-using DepthOnlySpanFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, bool, float*, RasterStats&);
-
-DepthOnlySpanFn depthOnlySpanFor(CompareFunc func) {
-  switch (func) {
-    case CompareFunc::Never: return depthOnlySpan<CompareFunc::Never>;
-    case CompareFunc::Less: return depthOnlySpan<CompareFunc::Less>;
-    case CompareFunc::Equal: return depthOnlySpan<CompareFunc::Equal>;
-    case CompareFunc::LessEqual: return depthOnlySpan<CompareFunc::LessEqual>;
-    case CompareFunc::Greater: return depthOnlySpan<CompareFunc::Greater>;
-    case CompareFunc::NotEqual: return depthOnlySpan<CompareFunc::NotEqual>;
-    case CompareFunc::GreaterEqual: return depthOnlySpan<CompareFunc::GreaterEqual>;
-    case CompareFunc::Always: return depthOnlySpan<CompareFunc::Always>;
-  }
-  return depthOnlySpan<CompareFunc::Always>;
-}
+template <CompareFunc Func, bool WriteDepth>
+struct DepthOnlyLoop {
+  static constexpr DepthOnlySpanFn fn = depthOnlySpan<Func, WriteDepth>;
+};
+template <CompareFunc Func, bool WriteDepth>
+struct WrappingStencilLoop {
+  static constexpr WrappingStencilSpanFn fn = wrappingStencilSpan<Func, WriteDepth>;
+};
 
 }  // namespace
 
@@ -328,7 +403,8 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
   const DepthOnlySpanFn depthOnly =
-      !runsShader && !stencilOn && depthOn ? depthOnlySpanFor(call.state.depth.func) : nullptr;
+      !runsShader && !stencilOn && depthOn ? spanLoopFor<DepthOnlyLoop>(call.state.depth.func, call.state.depth.writeMask)
+                                            : nullptr;
   // A shader-less stencil pass whose face always passes the stencil test
   // and wraps by constant steps (shadow volumes) takes the branch-free loop.
   WrappingStencilSpanFn wrapping = nullptr;
@@ -337,20 +413,23 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
     const StencilFace& face = t.frontFacing ? call.state.stencil.front : call.state.stencil.back;
     const std::optional<uint8_t> onPass = wrappingStep(face.depthPass, face), onFail = wrappingStep(face.depthFail, face);
     if (face.func == CompareFunc::Always && onPass && onFail) {
-      wrapping = wrappingStencilSpanFor(call.state.depth.func);
+      wrapping = spanLoopFor<WrappingStencilLoop>(call.state.depth.func, call.state.depth.writeMask);
       passStep = *onPass;
       failStep = *onFail;
       stencilWriteMask = face.writeMask;
     }
   }
+  const bool shadedEarly = runsShader && !call.shaderMayDiscard && fb.colorTargetCount() > 0;
   auto span = [&](int y, int first, int last) {
     stats.fragmentsCovered += uint64_t(last - first + 1);
     if (depthOnly) {
-      depthOnly(draw, t, first, last, y, call.state.depth.writeMask, fb.depth().data() + fb.pixelIndex(0, y), stats);
+      depthOnly(draw, t, first, last, y, fb.depth().data() + fb.pixelIndex(0, y), stats);
     } else if (wrapping) {
       wrapping(draw, t, first, last, y, passStep, failStep, stencilWriteMask, fb, stats);
     } else if (!runsShader && stencilOn) {
       stencilSpan(draw, t, first, last, y, depthOn, fb, stats);
+    } else if (shadedEarly) {
+      shadedSpan(draw, t, triangleVaryings, first, last, y, stencilOn, depthOn, fb, stats);
     } else {
       for (int x = first; x <= last; ++x) {
         Fragment f{x, y, {}};

@@ -8,6 +8,8 @@
 // Each covered pixel then goes through stage6 (per-fragment operations).
 #pragma once
 
+#include <limits>
+
 #include "raster/stage3_setup.h"
 
 namespace sl::raster {
@@ -20,11 +22,15 @@ struct TileRect {
 struct DrawExecution {
   const DrawCall* call = nullptr;
   SetupContext setup;
-  float depthClampMin = 0.0f, depthClampMax = 1.0f;
+  // Depth clamp's range (GL 4.5 §13.7); without depth clamp (-inf, inf),
+  // which leaves every depth as it is, so the clamp needs no branch.
+  float depthClampMin = -std::numeric_limits<float>::infinity();
+  float depthClampMax = std::numeric_limits<float>::infinity();
 };
 
-// The fast path: exact covered spans per row, and a specialised loop for
-// depth-only fragments.
+// The fast path: exact covered spans per row, and a specialised loop per
+// kind of span: depth-only, stencil-only, shadow volumes' wrapping stencil,
+// and shaded with early tests.
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats);
 
