@@ -3,10 +3,11 @@
 // long slivers of shadow volumes and the large triangles of walls have
 // bounds full of tiles they never touch, and each would cost the tile loop
 // a pass over its bands to find that out (hierarchical rejection, as in
-// Greene 96, "Hierarchical Polygon Tiling with Coverage Masks"). Triangles are set up in fixed-size chunks (in
-// parallel); each chunk sorts its own triangles into tiles with a stable
-// counting sort, so a tile that walks the chunks in order sees its triangles
-// in submission order, however the chunks were scheduled.
+// Greene 96, "Hierarchical Polygon Tiling with Coverage Masks"). Triangles
+// are set up in fixed-size chunks (in parallel); each chunk sorts its own
+// triangles into tiles with a stable counting sort, so a tile that walks the
+// chunks in order sees its triangles in submission order, however the chunks
+// were scheduled.
 #pragma once
 
 #include <cstdint>

@@ -97,6 +97,21 @@ std::vector<SceneDraw> buildScene() {
   draws[7].state.stencil.back = {CompareFunc::NotEqual, 0x40, 0xFF, 0xFF, StencilOp::Incr, StencilOp::Zero, StencilOp::IncrWrap};
   draws[7].depthOnly = true;
   draws[7].geometry = randomTriangles(300);
+  // 9 and 10: the other instantiations of the branch-free span loops: a
+  // depth-only test without depth writes, and a wrapping stencil (ALWAYS,
+  // INCR_WRAP on pass, DECR_WRAP on fail) that writes depth.
+  draws.resize(10);
+  draws[8].state.depth = {true, CompareFunc::Greater, false, false};
+  draws[8].depthOnly = true;
+  draws[8].geometry = randomTriangles(300);
+  draws[9].state.depth = {true, CompareFunc::Less, true, false};
+  draws[9].state.stencil.enabled = true;
+  for (StencilFace* face : {&draws[9].state.stencil.front, &draws[9].state.stencil.back}) {
+    face->depthPass = StencilOp::IncrWrap;
+    face->depthFail = StencilOp::DecrWrap;
+  }
+  draws[9].depthOnly = true;
+  draws[9].geometry = randomTriangles(300);
   return draws;
 }
 
