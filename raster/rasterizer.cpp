@@ -1,6 +1,7 @@
 #include "raster/rasterizer.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -216,11 +217,12 @@ void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vecto
     w.call = std::move(queue[d]);
     w.exec.call = &w.call;
     w.exec.setup = makeSetupContext(w.call.state, w.call.varyingCount, fb.width(), fb.height());
+    // Set for every draw: the work slot may hold an earlier draw's range.
     const DepthRange& range = w.call.state.depthRange;
-    if (w.exec.setup.clip.depthClamp) {
-      w.exec.depthClampMin = std::min(range.nearValue, range.farValue);
-      w.exec.depthClampMax = std::max(range.nearValue, range.farValue);
-    }
+    const bool clamp = w.exec.setup.clip.depthClamp;
+    constexpr float kInfinity = std::numeric_limits<float>::infinity();
+    w.exec.depthClampMin = clamp ? std::min(range.nearValue, range.farValue) : -kInfinity;
+    w.exec.depthClampMax = clamp ? std::max(range.nearValue, range.farValue) : kInfinity;
     const size_t corners = w.call.indices.empty() ? w.call.vertexCount : w.call.indices.size();
     w.triangleCount = uint32_t(corners / 3);
     w.vertices.resize(w.call.vertexCount);

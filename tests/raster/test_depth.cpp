@@ -306,6 +306,30 @@ TEST(DepthClamp, OnKeepsEverythingAndClampsDepth) {
   EXPECT_TRUE(stencilEquals(fb, std::vector<uint8_t>(kClampW * kClampH, 1))) << "nothing clipped";
 }
 
+// A rasterizer reuses its per-draw work from one finish() to the next: a
+// draw without depth clamp must not keep an earlier draw's clamp range.
+TEST(DepthClamp, NotKeptByTheNextBatch) {
+  constexpr int kW = 16, kH = 16;
+  Rasterizer rast;
+  Framebuffer fb = makeFramebuffer(kW, kH);
+  auto fullScreen = [&](double zNdc) {
+    return std::vector<glm::vec4>{clipFromImage(-1, -1, zNdc, kW, kH), clipFromImage(3 * kW, -1, zNdc, kW, kH),
+                                  clipFromImage(-1, 3 * kH, zNdc, kW, kH)};
+  };
+  RenderState clamped = depthRecordingState();
+  clamped.depth.clamp = true;
+  clamped.depthRange = {0.25f, 0.75f};
+  clearAll(rast, fb, glm::vec4(0.0f), 1.0f);
+  drawTriangles(rast, fb, clamped, fullScreen(0.0));
+  ASSERT_EQ(depthAt(fb, kW / 2, kH / 2), 0.5f);
+
+  // Depth 0.9 lies outside the first draw's range [0.25, 0.75].
+  clearAll(rast, fb, glm::vec4(0.0f), 1.0f);
+  drawTriangles(rast, fb, depthRecordingState(), fullScreen(0.8));
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) ASSERT_NEAR(depthAt(fb, x, y), 0.9, tol::depth(1.0)) << x << "," << y;
+}
+
 // Depth clamp on a perspective triangle that crosses the near plane with all
 // w > 0: the part in front of the near plane (z_ndc < -1) is kept, at depth 0.
 TEST(DepthClamp, PerspectiveNearCrossingClampsToZero) {
