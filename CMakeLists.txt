@@ -13,7 +13,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Determinism: the same source line must round the same way in every build of
 # every stage, so floating-point contraction into FMA is off everywhere.
-add_compile_options(-Wall -Wextra -ffp-contract=off)
+# -fno-trapping-math and -fno-math-errno change no value (IEEE results are
+# the same; only the exception flags and errno, which nothing reads, may
+# differ): without them the compiler will not vectorise floor, sqrt and the
+# selects of the shaders' loops (raster/simd_dispatch.h).
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-trapping-math -fno-math-errno)
 
 find_package(glm REQUIRED)
 set(THREADS_PREFER_PTHREAD_FLAG ON)

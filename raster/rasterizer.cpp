@@ -200,6 +200,8 @@ void Rasterizer::draw(Framebuffer& target, DrawCall call) {
     throw std::invalid_argument("varying count " + std::to_string(call.varyingCount) + " outside [0, 16]");
   }
   if (!call.vertexShader) throw std::invalid_argument("draw call without a vertex shader");
+  if (call.runShader && call.fragmentShader) throw std::invalid_argument("draw call with two fragment shaders");
+  if (call.runShader && call.shaderMayDiscard) throw std::invalid_argument("a run shader cannot discard");
   impl_->target = &target;
   impl_->queue.push_back(std::move(call));
 }

@@ -62,6 +62,35 @@ struct FragmentOut {
 // function of its input; runs on several threads.
 using FragmentShader = std::function<bool(const FragmentIn& in, FragmentOut& out)>;
 
+// A run of fragments of one triangle in one tile, each one's FragmentIn,
+// for a shader that shades many at once. Structure of arrays, so that the
+// shader's loops over the run vectorise: varying k of fragment i is
+// varying(k)[i]. Fragments come row by row, columns increasing; a run holds
+// at most kMaxTileSize of them.
+struct FragmentRun {
+  int count = 0;
+  const int* x = nullptr;        // count columns
+  const int* y = nullptr;        // count rows
+  const float* depth = nullptr;  // count window depths
+  bool frontFacing = true;
+  uint32_t primitiveId = 0;
+  const float* varyings = nullptr;
+  int stride = 0;  // floats from one varying's row to the next's
+  const float* varying(int k) const { return varyings + size_t(k) * size_t(stride); }
+};
+
+// color[target][i]: what fragment i of the run writes to color target
+// `target`, zeroed before the shader runs; null for the targets the
+// framebuffer does not have.
+struct FragmentRunOut {
+  std::array<glm::vec4*, kMaxColorTargets> color{};
+};
+
+// A fragment shader that shades a run at a time; it cannot discard. Must
+// give each fragment what it would give that fragment alone (a run of one),
+// and be a pure function of its input; runs on several threads.
+using RunShader = std::function<void(const FragmentRun& in, FragmentRunOut& out)>;
+
 struct DrawCall {
   RenderState state;
   uint32_t vertexCount = 0;
@@ -72,6 +101,10 @@ struct DrawCall {
   int varyingCount = 0;
   // Empty: no color is written (a depth/stencil-only pass).
   FragmentShader fragmentShader;
+  // Instead of fragmentShader (never both): the shader over runs. What
+  // passes the early tests is shaded in runs; single fragments (the
+  // reference path, a traced pixel) as runs of one.
+  RunShader runShader;
   // When the shader can discard, depth and stencil are tested after it runs
   // (late tests); otherwise before it, which gives the same result faster.
   bool shaderMayDiscard = false;

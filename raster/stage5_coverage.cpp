@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "raster/simd_dispatch.h"
 #include "raster/stage6_fragment.h"
 
 namespace sl::raster {
@@ -41,17 +42,18 @@ float fragmentDepth(const DrawExecution& draw, const SetupTriangle& t, int x, in
 
 // Perspective-correct varyings (GL 4.5 §14.6.1 equation 14.9): weights are
 // the screen-space barycentrics divided by each vertex's w, renormalised.
-// The weights of a fragment, from its unbiased edge values:
+// The weights of a fragment, from its unbiased edge values (as doubles:
+// exact, since they are integers below 2^51, conventions.h):
 struct PerspectiveWeights {
   double b[3];
   double norm;  // 1 / (b[0] + b[1] + b[2])
 };
 
-PerspectiveWeights perspectiveWeights(const SetupTriangle& t, const int64_t* edge) {
+PerspectiveWeights perspectiveWeights(const SetupTriangle& t, const double* edge) {
   PerspectiveWeights w;
   double sum = 0.0;
   for (int i = 0; i < 3; ++i) {
-    w.b[i] = double(edge[i]) * t.invArea2 * double(t.invW[i]);
+    w.b[i] = edge[i] * t.invArea2 * double(t.invW[i]);
     sum += w.b[i];
   }
   w.norm = 1.0 / sum;
@@ -73,15 +75,25 @@ void processFragment(const DrawExecution& draw, const SetupTriangle& t, const fl
   const RenderState& state = call.state;
   const size_t pixel = fb.pixelIndex(f.x, f.y);
   const float depth = fragmentDepth(draw, t, f.x, f.y);
-  const bool shade = bool(call.fragmentShader) && fb.colorTargetCount() > 0;
+  const bool shade = (call.fragmentShader || call.runShader) && fb.colorTargetCount() > 0;
 
   FragmentOut out;
   bool shaded = false;
   auto runShader = [&]() -> bool {
     float varyings[kMaxVaryings];
-    interpolateVaryings(perspectiveWeights(t, f.edge), vertexVaryings, call.varyingCount, varyings);
-    FragmentIn in{f.x, f.y, depth, t.frontFacing, t.primitiveId, varyings};
+    const double edge[3] = {double(f.edge[0]), double(f.edge[1]), double(f.edge[2])};
+    interpolateVaryings(perspectiveWeights(t, edge), vertexVaryings, call.varyingCount, varyings);
     shaded = true;
+    if (call.runShader) {
+      // A run of one: each varying's row holds one value (stride 1).
+      const FragmentRun run{1, &f.x, &f.y, &depth, t.frontFacing, t.primitiveId, varyings, 1};
+      FragmentRunOut runOut;
+      for (int target = 0; target < fb.colorTargetCount(); ++target)
+        runOut.color[size_t(target)] = &out.color[size_t(target)];
+      call.runShader(run, runOut);
+      return true;
+    }
+    FragmentIn in{f.x, f.y, depth, t.frontFacing, t.primitiveId, varyings};
     return call.fragmentShader(in, out);
   };
   // Late tests: a shader that may discard runs first, and a discarded
@@ -204,7 +216,7 @@ bool coveredSpan(const SetupTriangle& t, int xa, int xb, int y, unsigned partial
 // value it read (the tile is this worker's alone), and the counts are summed
 // in 32 bits over a span of at most a tile's width.
 template <CompareFunc Func, bool WriteDepth>
-void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
+SL_SIMD_CLONES void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
                    RasterStats& stats) {
   const double row = rowDepth(t, y);
   uint32_t passed = 0;
@@ -262,62 +274,139 @@ int stencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, in
   return passed;
 }
 
+// The early depth test of a shaded span without the stencil test, keeping
+// the columns and depths that pass. Branch-free, like depthOnlySpan: every
+// column is stored, and the count moves past those that passed. Without a
+// depth test it is the ALWAYS loop that writes nothing.
+template <CompareFunc Func, bool WriteDepth>
+int earlyDepthSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
+                   int* passingX, float* passingDepth) {
+  const double row = rowDepth(t, y);
+  int passing = 0;
+  for (int x = first; x <= last; ++x) {
+    const float depth = depthInRow(draw, t, row, x);
+    const bool pass = Func == CompareFunc::Always || compare<float>(Func, depth, depthRow[x]);
+    if constexpr (WriteDepth) depthRow[x] = pass ? depth : depthRow[x];
+    passingX[passing] = x;
+    passingDepth[passing] = depth;
+    passing += int(pass);
+  }
+  return passing;
+}
+
+using EarlyDepthSpanFn = int (*)(const DrawExecution&, const SetupTriangle&, int, int, int, float*, int*, float*);
+
 // Shaded fragments with early tests (every technique's camera pass, and the
 // mirrors' stencil-masked passes): processFragment's tests, varyings, shader
-// and color write, as sweeps over the span. The first runs the tests and
-// keeps the columns that passed; the next interpolate their varyings; the
-// last runs the shader on each. The pixels of a span are distinct, so
-// testing all before shading any gives processFragment's bytes. Sweeps of
+// and color write, as sweeps over a batch of fragments. The tests run row by
+// row as the triangle's spans come, keeping the fragments that passed; then
+// the batch's perspective weights, its varyings, and the shader on each (or
+// on all, a run shader). A triangle's pixels are distinct, so testing them
+// all before shading any gives processFragment's bytes. Sweeps of
 // independent fragments, rather than one fragment's dependent chain after
-// another, let the core overlap them: the peer's camera pass took 25 % less.
-void shadedSpan(const DrawExecution& draw, const SetupTriangle& t, const float* vertexVaryings, int first, int last,
-                int y, bool stencilOn, bool depthOn, Framebuffer& fb, RasterStats& stats) {
+// another, let the core overlap them and vectorise, and a batch gathers the
+// short rows of a small triangle into one: the peer's camera pass took
+// 25 % less with row sweeps, and 30 % less again with batches and run
+// shaders.
+struct ShadedBatch {
+  static constexpr int kCapacity = kMaxTileSize;  // at least one row of a tile
+  int count = 0;
+  int x[kCapacity], y[kCapacity];
+  float depth[kCapacity];
+};
+
+// The early tests of one span, adding what passes to the batch (which has
+// room for the span).
+void testSpanIntoBatch(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, bool stencilOn,
+                       EarlyDepthSpanFn earlyDepth, bool depthOn, Framebuffer& fb, RasterStats& stats,
+                       ShadedBatch& batch) {
+  int* x = batch.x + batch.count;
+  float* depth = batch.depth + batch.count;
+  int passed = 0;
+  if (stencilOn) {
+    passed = stencilSpan(draw, t, first, last, y, depthOn, fb, stats, x, depth);
+  } else {
+    float* depthRow = depthOn ? fb.depth().data() + fb.pixelIndex(0, y) : nullptr;
+    passed = earlyDepth(draw, t, first, last, y, depthRow, x, depth);
+    stats.fragmentsPassed += uint64_t(passed);
+  }
+  std::fill_n(batch.y + batch.count, passed, y);
+  batch.count += passed;
+}
+
+// Shades the batch's fragments and writes their colors; empties it.
+SL_SIMD_CLONES
+void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const float* vertexVaryings, ShadedBatch& batch,
+                Framebuffer& fb) {
+  const int count = batch.count;
+  batch.count = 0;
+  if (count == 0) return;
   const DrawCall& call = *draw.call;
   const RenderState& state = call.state;
-  const size_t rowStart = fb.pixelIndex(0, y);
-  int passingX[kMaxTileSize];
-  float passingDepth[kMaxTileSize];
-  int passing = 0;
-  if (stencilOn) {
-    passing = stencilSpan(draw, t, first, last, y, depthOn, fb, stats, passingX, passingDepth);
-  } else {
-    const double row = rowDepth(t, y);
-    float* depthRow = depthOn ? fb.depth().data() + rowStart : nullptr;
-    const bool write = depthOn && state.depth.writeMask;
-    for (int x = first; x <= last; ++x) {
-      const float depth = depthInRow(draw, t, row, x);
-      if (depthOn && !compare<float>(state.depth.func, depth, depthRow[x])) continue;
-      if (write) depthRow[x] = depth;
-      passingX[passing] = x;
-      passingDepth[passing++] = depth;
-    }
-    stats.fragmentsPassed += uint64_t(passing);
-  }
-
   const int targets = fb.colorTargetCount();
   const bool plainWrite = !state.blend.enabled && state.colorMask.r && state.colorMask.g && state.colorMask.b &&
                           state.colorMask.a;
-  int64_t rowEdge[3];
-  for (int i = 0; i < 3; ++i) rowEdge[i] = t.stepY[i] * y + t.offset[i];
-  const int n = call.varyingCount;
-  PerspectiveWeights weights[kMaxTileSize];
-  for (int k = 0; k < passing; ++k) {
-    int64_t edge[3];
-    for (int i = 0; i < 3; ++i) edge[i] = t.stepX[i] * passingX[k] + rowEdge[i];
-    weights[k] = perspectiveWeights(t, edge);
+  // The edge values in doubles, so that the sweep vectorises (there is no
+  // vector conversion from int64 below AVX-512): the integers stepX * x,
+  // stepY * y, offset and their sums are below 2^51 (conventions.h), so
+  // each double operation is exact and gives the integer edge value.
+  double stepX[3], stepY[3], offset[3];
+  for (int i = 0; i < 3; ++i) {
+    stepX[i] = double(t.stepX[i]);
+    stepY[i] = double(t.stepY[i]);
+    offset[i] = double(t.offset[i]);
   }
-  float varyings[kMaxTileSize * kMaxVaryings];
-  for (int k = 0; k < passing; ++k) interpolateVaryings(weights[k], vertexVaryings, n, varyings + size_t(k) * size_t(n));
-  for (int k = 0; k < passing; ++k) {
-    const int x = passingX[k];
-    const FragmentIn in{x, y, passingDepth[k], t.frontFacing, t.primitiveId, varyings + size_t(k) * size_t(n)};
+  const int n = call.varyingCount;
+  // The weights as structure of arrays, so that the varyings' sweep below
+  // reads each one contiguously.
+  double b0[ShadedBatch::kCapacity], b1[ShadedBatch::kCapacity], b2[ShadedBatch::kCapacity],
+      norm[ShadedBatch::kCapacity];
+  for (int k = 0; k < count; ++k) {
+    double edge[3];
+    for (int i = 0; i < 3; ++i) edge[i] = stepX[i] * double(batch.x[k]) + (stepY[i] * double(batch.y[k]) + offset[i]);
+    const PerspectiveWeights w = perspectiveWeights(t, edge);
+    b0[k] = w.b[0];
+    b1[k] = w.b[1];
+    b2[k] = w.b[2];
+    norm[k] = w.norm;
+  }
+  auto write = [&](int target, int k, const glm::vec4& color) {
+    glm::vec4& dst = fb.color(target)[fb.pixelIndex(batch.x[k], batch.y[k])];
+    dst = plainWrite ? color : applyColorMask(state.colorMask, blend(state.blend, color, dst), dst);
+  };
+  float varyings[ShadedBatch::kCapacity * kMaxVaryings];
+  if (call.runShader) {
+    // Varying j of fragment k at varyings[j * count + k]: interpolateVaryings'
+    // expression, one varying at a time.
+    for (int j = 0; j < n; ++j) {
+      const double v0 = vertexVaryings[j], v1 = vertexVaryings[n + j], v2 = vertexVaryings[2 * n + j];
+      float* row = varyings + size_t(j) * size_t(count);
+      for (int k = 0; k < count; ++k) row[k] = float((b0[k] * v0 + b1[k] * v1 + b2[k] * v2) * norm[k]);
+    }
+    const FragmentRun run{count, batch.x, batch.y, batch.depth, t.frontFacing, t.primitiveId, varyings, count};
+    // Zeroed, as FragmentOut is, so that a target the shader leaves alone
+    // gets the same bytes either way.
+    glm::vec4 colors[kMaxColorTargets][ShadedBatch::kCapacity];
+    FragmentRunOut out;
+    for (int target = 0; target < targets; ++target) {
+      std::fill_n(colors[target], count, glm::vec4(0.0f));
+      out.color[size_t(target)] = colors[target];
+    }
+    call.runShader(run, out);
+    for (int target = 0; target < targets; ++target)
+      for (int k = 0; k < count; ++k) write(target, k, colors[target][k]);
+    return;
+  }
+  for (int k = 0; k < count; ++k) {
+    const PerspectiveWeights w{{b0[k], b1[k], b2[k]}, norm[k]};
+    interpolateVaryings(w, vertexVaryings, n, varyings + size_t(k) * size_t(n));
+  }
+  for (int k = 0; k < count; ++k) {
+    const FragmentIn in{batch.x[k], batch.y[k], batch.depth[k], t.frontFacing, t.primitiveId,
+                        varyings + size_t(k) * size_t(n)};
     FragmentOut out;
     call.fragmentShader(in, out);  // cannot discard: shaderMayDiscard is false
-    for (int target = 0; target < targets; ++target) {
-      glm::vec4& dst = fb.color(target)[rowStart + size_t(x)];
-      dst = plainWrite ? out.color[size_t(target)]
-                       : applyColorMask(state.colorMask, blend(state.blend, out.color[size_t(target)], dst), dst);
-    }
+    for (int target = 0; target < targets; ++target) write(target, k, out.color[size_t(target)]);
   }
 }
 
@@ -338,7 +427,7 @@ std::optional<uint8_t> wrappingStep(StencilOp op, const StencilFace& face) {
 // stencilSpan's result, branch-free: the depth test picks one of two steps,
 // added under the write mask, exactly as applyStencilOp computes it.
 template <CompareFunc Func, bool WriteDepth>
-void wrappingStencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, uint8_t passStep,
+SL_SIMD_CLONES void wrappingStencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, uint8_t passStep,
                          uint8_t failStep, uint8_t writeMask, Framebuffer& fb, RasterStats& stats) {
   const size_t rowStart = fb.pixelIndex(0, y);
   uint8_t* stencilRow = fb.stencil().data() + rowStart;
@@ -388,6 +477,10 @@ struct DepthOnlyLoop {
   static constexpr DepthOnlySpanFn fn = depthOnlySpan<Func, WriteDepth>;
 };
 template <CompareFunc Func, bool WriteDepth>
+struct EarlyDepthLoop {
+  static constexpr EarlyDepthSpanFn fn = earlyDepthSpan<Func, WriteDepth>;
+};
+template <CompareFunc Func, bool WriteDepth>
 struct WrappingStencilLoop {
   static constexpr WrappingStencilSpanFn fn = wrappingStencilSpan<Func, WriteDepth>;
 };
@@ -397,7 +490,9 @@ struct WrappingStencilLoop {
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats) {
   const DrawCall& call = *draw.call;
-  const bool runsShader = call.fragmentShader && (call.shaderMayDiscard || fb.colorTargetCount() > 0);
+  const bool runsShader =
+      call.runShader ? fb.colorTargetCount() > 0
+                     : call.fragmentShader && (call.shaderMayDiscard || fb.colorTargetCount() > 0);
   const bool stencilOn = call.state.stencil.enabled && fb.hasStencil();
   const bool depthOn = call.state.depth.testEnabled && fb.hasDepth();
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
@@ -420,6 +515,10 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
     }
   }
   const bool shadedEarly = runsShader && !call.shaderMayDiscard && fb.colorTargetCount() > 0;
+  const EarlyDepthSpanFn earlyDepth =
+      depthOn ? spanLoopFor<EarlyDepthLoop>(call.state.depth.func, call.state.depth.writeMask)
+              : EarlyDepthLoop<CompareFunc::Always, false>::fn;
+  ShadedBatch batch;
   auto span = [&](int y, int first, int last) {
     stats.fragmentsCovered += uint64_t(last - first + 1);
     if (depthOnly) {
@@ -429,7 +528,8 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
     } else if (!runsShader && stencilOn) {
       stencilSpan(draw, t, first, last, y, depthOn, fb, stats);
     } else if (shadedEarly) {
-      shadedSpan(draw, t, triangleVaryings, first, last, y, stencilOn, depthOn, fb, stats);
+      if (batch.count + (last - first + 1) > ShadedBatch::kCapacity) shadeBatch(draw, t, triangleVaryings, batch, fb);
+      testSpanIntoBatch(draw, t, first, last, y, stencilOn, earlyDepth, depthOn, fb, stats, batch);
     } else {
       for (int x = first; x <= last; ++x) {
         Fragment f{x, y, {}};
@@ -450,6 +550,7 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
       if (!partialEdges || coveredSpan(t, xa, xb, y, partialEdges, first, last)) span(y, first, last);
     }
   }
+  if (shadedEarly) shadeBatch(draw, t, triangleVaryings, batch, fb);
 }
 
 }  // namespace sl::raster

@@ -272,15 +272,6 @@ void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items
   }
 }
 
-MapPoint windowPoint(const glm::vec4& clip, int size) {
-  const glm::vec3 ndc = glm::vec3(clip) / clip.w;
-  MapPoint point;
-  point.x = (ndc.x * 0.5f + 0.5f) * float(size);
-  point.y = (0.5f - ndc.y * 0.5f) * float(size);
-  point.depth = ndc.z * 0.5f + 0.5f;
-  return point;
-}
-
 std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& pWorld) {
   const glm::vec4 clip = view.clipFromWorld * glm::vec4(pWorld, 1.0f);
   if (!(clip.w > 0.0f)) return std::nullopt;  // behind a perspective light

@@ -86,8 +86,16 @@ struct MapPoint {
 std::optional<MapPoint> toMap(const LightView& view, int size, const glm::vec3& pWorld);
 // The map point of a light-clip position (w > 0), without the frustum test:
 // what toMap computes once the point is in the light's clip space (a
-// shader's interpolated light-clip varying).
-MapPoint windowPoint(const glm::vec4& clip, int size);
+// shader's interpolated light-clip varying). Inline, so that a shader's
+// loop over a run of fragments vectorises it.
+inline MapPoint windowPoint(const glm::vec4& clip, int size) {
+  const glm::vec3 ndc = glm::vec3(clip) / clip.w;
+  MapPoint point;
+  point.x = (ndc.x * 0.5f + 0.5f) * float(size);
+  point.y = (0.5f - ndc.y * 0.5f) * float(size);
+  point.depth = ndc.z * 0.5f + 0.5f;
+  return point;
+}
 
 // The texel a map point falls in (GL NEAREST); a point on the map's right or
 // bottom edge takes the last column or row.

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "pipeline/errors.h"
+#include "raster/conventions.h"
+#include "raster/simd_dispatch.h"
 
 namespace sl {
 
@@ -51,53 +53,53 @@ int samplesParameter(const ParameterSet& parameters) {
   return int(samples);
 }
 
-// Sums of weighted comparisons, and the heaviest occluding one's caster
-// (tracked only for a map that records casters: otherwise it stays -1).
-struct Comparisons {
-  float litWeight = 0.0f, totalWeight = 0.0f;
-  float casterWeight = 0.0f;
-  int32_t caster = -1;
+// CLAMP_TO_EDGE.
+int clampToMap(const LightDepthMap& map, int t) { return std::clamp(t, 0, map.size - 1); }
 
-  template <bool TrackCaster>
-  void add(const LightDepthMap& map, int tx, int ty, float weight, float depth) {
-    // CLAMP_TO_EDGE.
-    tx = std::clamp(tx, 0, map.size - 1);
-    ty = std::clamp(ty, 0, map.size - 1);
-    totalWeight += weight;
-    const bool lit = depth <= map.depthAt(tx, ty);
-    // Adding +0 for an occluded tap leaves the sum's bits as skipping it
-    // would (the sum starts at +0 and weights are never negative), without a
-    // branch that mispredicts along every shadow edge.
-    litWeight += lit ? weight : 0.0f;
-    if constexpr (TrackCaster) {
-      if (!lit && weight > casterWeight) {
-        casterWeight = weight;
-        caster = map.casterAt(tx, ty);
-      }
-    }
-  }
+// The four texels of one GL LINEAR depth comparison at continuous texel
+// coordinates (x, y), and their weights, in the order they are summed.
+struct BilinearTap {
+  int i[4], j[4];
+  float weight[4];
 };
 
-// One GL LINEAR depth comparison at continuous texel coordinates (x, y).
-template <bool TrackCaster>
-void addBilinearTap(const LightDepthMap& map, float x, float y, float depth, Comparisons& sums) {
+BilinearTap bilinearTap(float x, float y) {
   const float u = x - 0.5f, v = y - 0.5f;
   const float i0 = std::floor(u), j0 = std::floor(v);
   const float a = u - i0, b = v - j0;
   const int i = int(i0), j = int(j0);
-  sums.add<TrackCaster>(map, i, j, (1.0f - a) * (1.0f - b), depth);
-  sums.add<TrackCaster>(map, i + 1, j, a * (1.0f - b), depth);
-  sums.add<TrackCaster>(map, i, j + 1, (1.0f - a) * b, depth);
-  sums.add<TrackCaster>(map, i + 1, j + 1, a * b, depth);
+  return {{i, i + 1, i, i + 1}, {j, j, j + 1, j + 1}, {(1.0f - a) * (1.0f - b), a * (1.0f - b), (1.0f - a) * b, a * b}};
 }
 
-template <bool TrackCaster>
-Comparisons compareTaps(const LightDepthMap& map, const MapPoint& point, const PcfFilter& filter) {
+// Sums of weighted comparisons, and the heaviest occluding one's caster.
+struct Comparisons {
+  float litWeight = 0.0f, totalWeight = 0.0f;
+  float casterWeight = 0.0f;
+  int32_t caster = -1;
+};
+
+Comparisons compareTapsTrackingCasters(const LightDepthMap& map, const MapPoint& point, const PcfFilter& filter) {
   Comparisons sums;
-  for (const glm::vec2& offset : filter.offsetsTexels)
-    addBilinearTap<TrackCaster>(map, point.x + offset.x, point.y + offset.y, point.depth, sums);
+  for (const glm::vec2& offset : filter.offsetsTexels) {
+    const BilinearTap tap = bilinearTap(point.x + offset.x, point.y + offset.y);
+    for (int c = 0; c < 4; ++c) {
+      const int tx = clampToMap(map, tap.i[c]), ty = clampToMap(map, tap.j[c]);
+      sums.totalWeight += tap.weight[c];
+      const bool lit = point.depth <= map.depthAt(tx, ty);
+      if (lit) {
+        sums.litWeight += tap.weight[c];
+      } else if (tap.weight[c] > sums.casterWeight) {
+        sums.casterWeight = tap.weight[c];
+        sums.caster = map.casterAt(tx, ty);
+      }
+    }
+  }
   return sums;
 }
+
+// Same summation order for both sums: all lit gives exactly 1, none 0,
+// and the ratio never exceeds 1 (rounded sums are monotone).
+float visibilityOf(float litWeight, float totalWeight) { return totalWeight > 0.0f ? litWeight / totalWeight : 1.0f; }
 
 }  // namespace
 
@@ -148,12 +150,45 @@ PcfFilter pcfFilterFrom(const ParameterSet& parameters) {
 }
 
 ShadowSample pcfSample(const LightDepthMap& map, const MapPoint& point, const PcfFilter& filter) {
-  const Comparisons sums =
-      map.caster.empty() ? compareTaps<false>(map, point, filter) : compareTaps<true>(map, point, filter);
-  // Same summation order for both sums: all lit gives exactly 1, none 0,
-  // and the ratio never exceeds 1 (rounded sums are monotone).
-  const float visibility = sums.totalWeight > 0.0f ? sums.litWeight / sums.totalWeight : 1.0f;
-  return {visibility, sums.caster};
+  if (map.caster.empty()) {
+    float visibility = 1.0f;
+    pcfVisibilityRun(map, filter, 1, &point.x, &point.y, &point.depth, &visibility);
+    return {visibility, -1};
+  }
+  const Comparisons sums = compareTapsTrackingCasters(map, point, filter);
+  return {visibilityOf(sums.litWeight, sums.totalWeight), sums.caster};
+}
+
+SL_SIMD_CLONES
+void pcfVisibilityRun(const LightDepthMap& map, const PcfFilter& filter, int count, const float* x, const float* y,
+                      const float* depth, float* visibility) {
+  // 32-bit texel indices, so that the loads vectorise as gathers.
+  static_assert(int64_t(raster::kMaxFramebufferSide) * raster::kMaxFramebufferSide <= INT32_MAX);
+  const float* __restrict texels = map.depth.data();
+  const int size = map.size, last = map.size - 1;
+  constexpr int kChunk = 64;
+  float lit[kChunk], total[kChunk];
+  for (int start = 0; start < count; start += kChunk) {
+    const int n = std::min(kChunk, count - start);
+    std::fill_n(lit, n, 0.0f);
+    std::fill_n(total, n, 0.0f);
+    const float *__restrict px = x + start, *__restrict py = y + start, *__restrict pd = depth + start;
+    for (const glm::vec2& offset : filter.offsetsTexels) {
+      const float offsetX = offset.x, offsetY = offset.y;
+      for (int k = 0; k < n; ++k) {
+        const BilinearTap tap = bilinearTap(px[k] + offsetX, py[k] + offsetY);
+        for (int c = 0; c < 4; ++c) {
+          const int texel = std::clamp(tap.j[c], 0, last) * size + std::clamp(tap.i[c], 0, last);
+          total[k] += tap.weight[c];
+          // Adding +0 for an occluded tap leaves the sum's bits as skipping
+          // it would (the sum starts at +0 and weights are never negative),
+          // without a branch that mispredicts along every shadow edge.
+          lit[k] += pd[k] <= texels[texel] ? tap.weight[c] : 0.0f;
+        }
+      }
+    }
+    for (int k = 0; k < n; ++k) visibility[start + k] = visibilityOf(lit[k], total[k]);
+  }
 }
 
 std::vector<TechniqueParameter> PcfTechnique::parameters() const {

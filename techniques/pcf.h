@@ -90,6 +90,13 @@ std::vector<glm::vec2> poissonDisk(int count);
 // The filtered comparison of the point with the map.
 ShadowSample pcfSample(const LightDepthMap& map, const MapPoint& point, const PcfFilter& filter);
 
+// pcfSample's visibility of `count` points (x[k], y[k], depth[k]) at once,
+// for a shader that shades runs of fragments: the same sums in the same
+// order, so each value is pcfSample's bit for bit, without the caster
+// (pcfSample of a map without casters is a run of one).
+void pcfVisibilityRun(const LightDepthMap& map, const PcfFilter& filter, int count, const float* x, const float* y,
+                      const float* depth, float* visibility);
+
 class PcfTechnique : public Technique {
  public:
   std::string_view name() const override { return "pcf"; }

@@ -14,6 +14,7 @@ add_executable(test_raster
   test_framebuffer.cpp
   test_interpolation.cpp
   test_polygon_offset.cpp
+  test_run_shader.cpp
   test_stencil.cpp
   test_stencil_op_value.cpp
   test_worker_pool.cpp

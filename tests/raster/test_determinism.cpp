@@ -24,6 +24,7 @@ struct SceneDraw {
   Geometry geometry;
   bool discard = false;
   bool depthOnly = false;
+  bool runShader = false;  // shaded a run at a time (RunShader)
 };
 
 std::vector<SceneDraw> buildScene() {
@@ -112,6 +113,16 @@ std::vector<SceneDraw> buildScene() {
   }
   draws[9].depthOnly = true;
   draws[9].geometry = randomTriangles(300);
+  // 11 and 12: run shaders, shaded a span at a time on the fast path and a
+  // fragment at a time on the reference path: stencil-tested with alpha
+  // blending, then opaque LEQUAL (the plain color write).
+  draws.resize(12);
+  draws[10].state = draws[1].state;
+  draws[10].runShader = true;
+  draws[10].geometry = randomTriangles(400);
+  draws[11].state.depth = {true, CompareFunc::LessEqual, true, false};
+  draws[11].runShader = true;
+  draws[11].geometry = randomTriangles(400);
   return draws;
 }
 
@@ -141,9 +152,18 @@ Planes render(int threads, int tileSize, bool referencePath = false) {
         return true;
       };
     }
-    if (d.depthOnly) shader = nullptr;
+    if (d.depthOnly || d.runShader) shader = nullptr;
     DrawCall call = makeDraw(d.state, d.geometry, std::move(shader), 4);
     call.shaderMayDiscard = d.discard;
+    if (d.runShader) {
+      call.runShader = [](const FragmentRun& run, FragmentRunOut& out) {
+        for (int k = 0; k < run.count; ++k) {
+          const float v3 = run.varying(3)[k];
+          out.color[0][k] = glm::vec4(run.varying(0)[k], run.varying(1)[k] * run.depth[k], run.varying(2)[k] + 0.001f * float(run.x[k] - run.y[k]),
+                                      run.frontFacing ? v3 : 0.5f * v3);
+        }
+      };
+    }
     rast.draw(fb, std::move(call));
   }
   rast.finish();

@@ -3,6 +3,7 @@
 // hard shadow map wherever the kernel sees one state, determinism, refusals.
 #include <algorithm>
 #include <cstring>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +95,46 @@ TEST(Pcf, ReportsTheCasterOfAnOccludingComparison) {
   EXPECT_EQ(pcfSample(step, {8.2f, 4.0f, kReceiverDepth}, three).caster, 7);  // partly shadowed
   EXPECT_EQ(pcfSample(step, {3.0f, 4.0f, kReceiverDepth}, three).caster, 7);  // fully
   EXPECT_EQ(pcfSample(step, {12.0f, 4.0f, kReceiverDepth}, three).caster, -1);
+}
+
+// The run form (a shader's many fragments at once) gives pcfSample's bits:
+// against the caster-tracking loop on the same map with casters, and
+// against runs of one, for runs longer than its chunk of 64.
+TEST(Pcf, RunGivesPcfSampleBitForBit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f), coordinate(-2.0f, float(kMapSide) + 2.0f);
+  LightDepthMap withCasters;
+  withCasters.size = kMapSide;
+  for (int i = 0; i < kMapSide * kMapSide; ++i) {
+    withCasters.depth.push_back(unit(rng));
+    withCasters.caster.push_back(i % 5);
+  }
+  LightDepthMap withoutCasters = withCasters;
+  withoutCasters.caster.clear();
+  constexpr int kPoints = 300;
+  std::vector<float> x, y, depth;
+  for (int i = 0; i < kPoints; ++i) {
+    x.push_back(coordinate(rng));
+    // Whole and half texels too, where floor and the weights are exact.
+    y.push_back(i % 10 == 0 ? float(i % kMapSide) + 0.5f * float(i % 3) : coordinate(rng));
+    depth.push_back(unit(rng));
+  }
+  for (const auto& assignments : std::vector<std::vector<std::string>>{
+           {"kernel=1"}, {"kernel=3"}, {"kernel=7"}, {"taps=poisson", "kernel=5", "samples=16"}}) {
+    const PcfFilter filter = filterOf(assignments);
+    std::vector<float> run(kPoints, -1.0f);
+    pcfVisibilityRun(withoutCasters, filter, kPoints, x.data(), y.data(), depth.data(), run.data());
+    int partial = 0;
+    for (int i = 0; i < kPoints; ++i) {
+      const MapPoint point{x[size_t(i)], y[size_t(i)], depth[size_t(i)]};
+      const float tracked = pcfSample(withCasters, point, filter).visibility;
+      const float single = pcfSample(withoutCasters, point, filter).visibility;
+      EXPECT_EQ(std::memcmp(&run[size_t(i)], &tracked, sizeof(float)), 0) << assignments[0] << " point " << i;
+      EXPECT_EQ(std::memcmp(&run[size_t(i)], &single, sizeof(float)), 0) << assignments[0] << " point " << i;
+      partial += tracked > 0.0f && tracked < 1.0f;
+    }
+    EXPECT_GT(partial, kPoints / 4) << assignments[0];  // the comparisons disagree at many points
+  }
 }
 
 TEST(Pcf, PoissonDiskIsFixedInsideTheDiskAndSpread) {

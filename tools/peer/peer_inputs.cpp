@@ -55,10 +55,5 @@ raster::RenderState stencilPassState() {
   return state;
 }
 
-float toLightLambert(const glm::vec4& lightVector, const glm::vec3& pWorld, const glm::vec3& normal) {
-  const glm::vec3 toLight =
-      lightVector.w == 0.0f ? glm::vec3(lightVector) : glm::normalize(glm::vec3(lightVector) - pWorld);
-  return std::max(0.0f, glm::dot(glm::normalize(normal), toLight));
-}
 
 }  // namespace sl::peer

@@ -18,6 +18,7 @@
 //            prepass of the scene from the camera: stencil clear + volumes.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -80,6 +81,13 @@ struct Planes {
 // Lambert * lit fraction at one fragment, given the interpolated world
 // position, normal and light-clip position: the camera workload's shader,
 // written once here for shadowlab and once in GLSL (gl_peer.cpp).
-float toLightLambert(const glm::vec4& lightVector, const glm::vec3& pWorld, const glm::vec3& normal);
+// Inline, so that the shader's loop over a run vectorises it: both
+// directions are computed and one is selected, since the compiler does not
+// vectorise a loop that branches.
+inline float toLightLambert(const glm::vec4& lightVector, const glm::vec3& pWorld, const glm::vec3& normal) {
+  const glm::vec3 toPoint = glm::normalize(glm::vec3(lightVector) - pWorld);
+  const glm::vec3 toLight = lightVector.w == 0.0f ? glm::vec3(lightVector) : toPoint;
+  return std::max(0.0f, glm::dot(glm::normalize(normal), toLight));
+}
 
 }  // namespace sl::peer

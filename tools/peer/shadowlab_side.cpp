@@ -1,11 +1,14 @@
 #include "tools/peer/shadowlab_side.h"
 
+#include "raster/simd_dispatch.h"
+
 namespace sl::peer {
 
 namespace {
 
 // The camera workload's varyings: world position, shading normal, light clip position.
 constexpr int kVaryingWorld = 0, kVaryingNormal = 3, kVaryingLightClip = 6, kVaryingCount = 10;
+constexpr int kMaxTileSize = raster::kMaxTileSize;
 
 Planes planesOf(const raster::Framebuffer& target) {
   Planes planes;
@@ -20,13 +23,50 @@ Planes planesOf(const raster::Framebuffer& target) {
   return planes;
 }
 
-// The light-clip position as a continuous point of the map (x right, y
+// The camera pass's fragment shader over a run: Lambert times one GL LINEAR
+// depth comparison, as kCameraFragment in gl_peer.cpp. Each step is a loop
+// over the run, so that the compiler vectorises it; the loops take their
+// arrays as restrict-qualified parameters, without which the compiler will
+// not vectorise them (it would need more run-time alias checks than it
+// allows).
+
+// The light-clip positions as continuous points of the map (x right, y
 // down, texel centres at +0.5) with the receiver bias: what the GLSL shader
 // computes as (s, t, ref) with t = 1 - y / size.
-MapPoint biasedMapPoint(const glm::vec4& pLightClip, int size) {
-  MapPoint point = windowPoint(pLightClip, size);
-  point.depth -= kReceiverBias;
-  return point;
+SL_SIMD_CLONES
+void biasedMapPoints(int count, int size, const float* __restrict clipX, const float* __restrict clipY,
+                     const float* __restrict clipZ, const float* __restrict clipW, float* __restrict mapX,
+                     float* __restrict mapY, float* __restrict mapDepth) {
+  for (int k = 0; k < count; ++k) {
+    const MapPoint point = windowPoint(glm::vec4(clipX[k], clipY[k], clipZ[k], clipW[k]), size);
+    mapX[k] = point.x;
+    mapY[k] = point.y;
+    mapDepth[k] = point.depth - kReceiverBias;
+  }
+}
+
+// Lambert * lit at each fragment of the run, into its color.
+SL_SIMD_CLONES
+void litLambert(int count, const glm::vec4& lightVector, const float* __restrict worldX,
+                const float* __restrict worldY, const float* __restrict worldZ, const float* __restrict normalX,
+                const float* __restrict normalY, const float* __restrict normalZ, const float* __restrict lit,
+                glm::vec4* __restrict color) {
+  for (int k = 0; k < count; ++k) {
+    const float lambert = toLightLambert(lightVector, glm::vec3(worldX[k], worldY[k], worldZ[k]),
+                                         glm::vec3(normalX[k], normalY[k], normalZ[k]));
+    color[k] = glm::vec4(lambert * lit[k], lambert, lit[k], 1.0f);
+  }
+}
+
+void shadeCameraRun(const LightDepthMap& map, const PcfFilter& oneTap, const glm::vec4& lightVector,
+                    const raster::FragmentRun& run, glm::vec4* color) {
+  float mapX[kMaxTileSize], mapY[kMaxTileSize], mapDepth[kMaxTileSize], lit[kMaxTileSize];
+  biasedMapPoints(run.count, map.size, run.varying(kVaryingLightClip), run.varying(kVaryingLightClip + 1),
+                  run.varying(kVaryingLightClip + 2), run.varying(kVaryingLightClip + 3), mapX, mapY, mapDepth);
+  pcfVisibilityRun(map, oneTap, run.count, mapX, mapY, mapDepth, lit);
+  litLambert(run.count, lightVector, run.varying(kVaryingWorld), run.varying(kVaryingWorld + 1),
+             run.varying(kVaryingWorld + 2), run.varying(kVaryingNormal), run.varying(kVaryingNormal + 1),
+             run.varying(kVaryingNormal + 2), lit, color);
 }
 
 }  // namespace
@@ -75,16 +115,8 @@ void ShadowlabSide::runCamera() {
       }
       for (int k = 0; k < 4; ++k) out.varyings[kVaryingLightClip + k] = pLightClip[k];
     };
-    call.fragmentShader = [this, lightVector](const raster::FragmentIn& fragment, raster::FragmentOut& out) {
-      const float* v = fragment.varyings;
-      const glm::vec3 pWorld(v[kVaryingWorld], v[kVaryingWorld + 1], v[kVaryingWorld + 2]);
-      const glm::vec3 normal(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
-      const glm::vec4 pLightClip(v[kVaryingLightClip], v[kVaryingLightClip + 1], v[kVaryingLightClip + 2],
-                                 v[kVaryingLightClip + 3]);
-      const float lit = pcfSample(map_, biasedMapPoint(pLightClip, map_.size), oneTap_).visibility;
-      const float lambert = toLightLambert(lightVector, pWorld, normal);
-      out.color[0] = glm::vec4(lambert * lit, lambert, lit, 1.0f);
-      return true;
+    call.runShader = [this, lightVector](const raster::FragmentRun& run, raster::FragmentRunOut& out) {
+      shadeCameraRun(map_, oneTap_, lightVector, run, out.color[0]);
     };
     rasterizer_.draw(cameraTarget_, std::move(call));
   }

@@ -1,0 +1,184 @@
+// Run shaders (rasterizer.h, RunShader): a draw may shade a span of
+// fragments at a time instead of one. Each fragment must get exactly what a
+// per-fragment shader computing the same expression gives it, whatever the
+// path (spans with early tests, runs of one on the reference path), and the
+// draw must reject what a run shader cannot do.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
+#include "raster_test_util.h"
+
+namespace sl::raster::test {
+namespace {
+
+constexpr int kW = 131, kH = 97, kVaryings = 5;
+
+Geometry randomTriangles(int count, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> centre(-1.1f, 1.1f), offset(-0.4f, 0.4f), depth(-0.9f, 0.9f),
+      w(0.5f, 2.0f), unit(-2.0f, 2.0f);
+  Geometry g;
+  for (int t = 0; t < count; ++t) {
+    const float cx = centre(rng), cy = centre(rng);
+    for (int k = 0; k < 3; ++k) {
+      const float wk = w(rng);
+      g.clip.push_back({(cx + offset(rng)) * wk, (cy + offset(rng)) * wk, depth(rng) * wk, wk});
+      std::array<float, kMaxVaryings> v{};
+      for (int i = 0; i < kVaryings; ++i) v[size_t(i)] = unit(rng);
+      g.varyings.push_back(v);
+    }
+  }
+  return g;
+}
+
+// The expression both shaders compute, from one fragment's inputs.
+glm::vec4 shade(const float* v, int x, int y, float depth, bool frontFacing, uint32_t primitiveId) {
+  return {v[0] * v[4] - depth, v[1] + 0.01f * float(x - 2 * y), frontFacing ? v[2] : -v[2],
+          v[3] / (1.0f + float(primitiveId % 7))};
+}
+
+FragmentShader fragmentShader() {
+  return [](const FragmentIn& in, FragmentOut& out) {
+    out.color[0] = shade(in.varyings, in.x, in.y, in.depth, in.frontFacing, in.primitiveId);
+    out.color[1] = glm::vec4(in.varyings[4], float(in.x), float(in.y), 1.0f);
+    return true;
+  };
+}
+
+RunShader runShader() {
+  return [](const FragmentRun& run, FragmentRunOut& out) {
+    for (int k = 0; k < run.count; ++k) {
+      float v[kVaryings];
+      for (int i = 0; i < kVaryings; ++i) v[i] = run.varying(i)[k];
+      out.color[0][k] = shade(v, run.x[k], run.y[k], run.depth[k], run.frontFacing, run.primitiveId);
+      out.color[1][k] = glm::vec4(v[4], float(run.x[k]), float(run.y[k]), 1.0f);
+    }
+  };
+}
+
+struct Result {
+  std::vector<glm::vec4> color0, color1;
+  std::vector<float> depth;
+  std::vector<uint8_t> stencil;
+};
+
+// Overlapping triangles, LEQUAL, then a stencil-tested, blended layer.
+Result render(bool useRunShader, const RasterConfig& config) {
+  Rasterizer rast(config);
+  Framebuffer fb = makeFramebuffer(kW, kH, 2);
+  clearAll(rast, fb, glm::vec4(0.25f), 1.0f, 0x10);
+  RenderState opaque;
+  opaque.depth = {true, CompareFunc::LessEqual, true, false};
+  opaque.stencil.enabled = true;
+  opaque.stencil.front.depthPass = opaque.stencil.back.depthPass = StencilOp::IncrWrap;
+  RenderState layered;
+  layered.depth = {true, CompareFunc::Less, false, false};
+  layered.blend = BlendState::alpha();
+  layered.colorMask = {true, true, false, true};
+  layered.stencil.enabled = true;
+  layered.stencil.front = layered.stencil.back = {CompareFunc::Equal, 0x11, 0xFF, 0xFF, StencilOp::Keep,
+                                                  StencilOp::Keep, StencilOp::Invert};
+  for (const auto& [state, seed] : {std::pair{opaque, 7u}, std::pair{layered, 8u}}) {
+    DrawCall call = makeDraw(state, randomTriangles(300, seed), useRunShader ? nullptr : fragmentShader(), kVaryings);
+    if (useRunShader) call.runShader = runShader();
+    rast.draw(fb, std::move(call));
+  }
+  rast.finish();
+  return {fb.color(0), fb.color(1), fb.depth(), fb.stencil()};
+}
+
+void expectSameBytes(const Result& a, const Result& b) {
+  EXPECT_EQ(std::memcmp(a.color0.data(), b.color0.data(), a.color0.size() * sizeof(glm::vec4)), 0) << "target 0";
+  EXPECT_EQ(std::memcmp(a.color1.data(), b.color1.data(), a.color1.size() * sizeof(glm::vec4)), 0) << "target 1";
+  EXPECT_EQ(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)), 0) << "depth";
+  EXPECT_EQ(a.stencil, b.stencil) << "stencil";
+}
+
+TEST(RunShader, GivesEachFragmentWhatTheFragmentShaderGives) {
+  const Result perFragment = render(false, RasterConfig{1, 16});
+  // The scene must shade something, and its second layer must blend.
+  size_t shaded = 0;
+  for (const glm::vec4& c : perFragment.color1) shaded += c.a == 1.0f;
+  ASSERT_GT(shaded, size_t(kW * kH / 2));
+  for (const int tileSize : {8, 64}) {
+    expectSameBytes(render(true, RasterConfig{2, tileSize}), perFragment);
+    // The reference path shades runs of one.
+    expectSameBytes(render(true, RasterConfig{1, tileSize, true}), perFragment);
+  }
+}
+
+// Runs hold one triangle's fragments in one tile, row by row with columns
+// increasing, at most kMaxTileSize of them; a small triangle's rows make one
+// run.
+TEST(RunShader, RunsAreOneTilesFragmentsRowByRow) {
+  constexpr int kTile = 16;
+  Rasterizer rast(RasterConfig{1, kTile});
+  Framebuffer fb = makeFramebuffer(kW, kH, 1);
+  clearAll(rast, fb);
+  RenderState state;
+  state.depth = {true, CompareFunc::Less, true, false};
+  DrawCall call = makeDraw(state, randomTriangles(50, 9), nullptr, kVaryings);
+  int runs = 0, longest = 0, fragments = 0, multiRow = 0;
+  bool ordered = true;
+  call.runShader = [&](const FragmentRun& run, FragmentRunOut& out) {
+    ++runs;
+    fragments += run.count;
+    longest = std::max(longest, run.count);
+    ordered = ordered && run.count >= 1 && run.stride >= run.count && out.color[1] == nullptr;
+    for (int k = 0; k < run.count; ++k) {
+      if (k > 0) {
+        ordered = ordered && (run.y[k] > run.y[k - 1] || (run.y[k] == run.y[k - 1] && run.x[k] > run.x[k - 1]));
+      }
+      ordered = ordered && run.x[k] / kTile == run.x[0] / kTile && run.y[k] / kTile == run.y[0] / kTile;
+      out.color[0][k] = glm::vec4(1.0f);
+    }
+    multiRow += run.y[run.count - 1] != run.y[0];
+  };
+  rast.draw(fb, std::move(call));
+  rast.finish();
+  EXPECT_TRUE(ordered);
+  EXPECT_GT(runs, 100);
+  EXPECT_GT(multiRow, 10);
+  EXPECT_LE(longest, kTile * kTile);
+  EXPECT_GT(longest, kTile);
+  EXPECT_EQ(uint64_t(fragments), rast.stats().fragmentsPassed);
+}
+
+// A target the shader leaves alone is written with zeros, as FragmentOut's
+// are: the same bytes on both paths.
+TEST(RunShader, AnUnwrittenTargetGetsZeros) {
+  for (const bool reference : {false, true}) {
+    Rasterizer rast(RasterConfig{1, 16, reference});
+    Framebuffer fb = makeFramebuffer(8, 8, 2);
+    clearAll(rast, fb, glm::vec4(0.5f));
+    DrawCall call = makeDraw(RenderState{}, Geometry{{{-1, -1, 0, 1}, {3, -1, 0, 1}, {-1, 3, 0, 1}}, {}, {}, {}},
+                             nullptr);
+    call.runShader = [](const FragmentRun& run, FragmentRunOut& out) {
+      for (int k = 0; k < run.count; ++k) out.color[0][k] = glm::vec4(1.0f);
+    };
+    rast.draw(fb, std::move(call));
+    rast.finish();
+    for (size_t i = 0; i < fb.color(1).size(); ++i) {
+      ASSERT_EQ(fb.color(0)[i], glm::vec4(1.0f)) << "pixel " << i << (reference ? " (reference)" : "");
+      ASSERT_EQ(fb.color(1)[i], glm::vec4(0.0f)) << "pixel " << i << (reference ? " (reference)" : "");
+    }
+  }
+}
+
+TEST(RunShader, DrawRejectsTwoShadersAndDiscard) {
+  Rasterizer rast;
+  Framebuffer fb = makeFramebuffer(8, 8, 1);
+  DrawCall both = makeDraw(RenderState{}, randomTriangles(1, 1), constantColorShader(glm::vec4(1.0f)));
+  both.runShader = runShader();
+  EXPECT_THROW(rast.draw(fb, std::move(both)), std::invalid_argument);
+  DrawCall discarding = makeDraw(RenderState{}, randomTriangles(1, 1), nullptr);
+  discarding.runShader = runShader();
+  discarding.shaderMayDiscard = true;
+  EXPECT_THROW(rast.draw(fb, std::move(discarding)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sl::raster::test
