@@ -216,7 +216,8 @@ bool coveredSpan(const SetupTriangle& t, int xa, int xb, int y, unsigned partial
 // value it read (the tile is this worker's alone), and the counts are summed
 // in 32 bits over a span of at most a tile's width.
 template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
+SL_SIMD_CLONES
+void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
                    RasterStats& stats) {
   const double row = rowDepth(t, y);
   uint32_t passed = 0;
@@ -427,7 +428,8 @@ std::optional<uint8_t> wrappingStep(StencilOp op, const StencilFace& face) {
 // stencilSpan's result, branch-free: the depth test picks one of two steps,
 // added under the write mask, exactly as applyStencilOp computes it.
 template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES void wrappingStencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, uint8_t passStep,
+SL_SIMD_CLONES
+void wrappingStencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, uint8_t passStep,
                          uint8_t failStep, uint8_t writeMask, Framebuffer& fb, RasterStats& stats) {
   const size_t rowStart = fb.pixelIndex(0, y);
   uint8_t* stencilRow = fb.stencil().data() + rowStart;

@@ -159,7 +159,8 @@ Planes render(int threads, int tileSize, bool referencePath = false) {
       call.runShader = [](const FragmentRun& run, FragmentRunOut& out) {
         for (int k = 0; k < run.count; ++k) {
           const float v3 = run.varying(3)[k];
-          out.color[0][k] = glm::vec4(run.varying(0)[k], run.varying(1)[k] * run.depth[k], run.varying(2)[k] + 0.001f * float(run.x[k] - run.y[k]),
+          out.color[0][k] = glm::vec4(run.varying(0)[k], run.varying(1)[k] * run.depth[k],
+                                      run.varying(2)[k] + 0.001f * float(run.x[k] - run.y[k]),
                                       run.frontFacing ? v3 : 0.5f * v3);
         }
       };
