@@ -102,8 +102,8 @@ struct DrawCall {
   // Empty: no color is written (a depth/stencil-only pass).
   FragmentShader fragmentShader;
   // Instead of fragmentShader (never both): the shader over runs. What
-  // passes the early tests is shaded in runs; single fragments (the
-  // reference path, a traced pixel) as runs of one.
+  // passes the early tests is shaded in runs; the reference path shades
+  // runs of one.
   RunShader runShader;
   // When the shader can discard, depth and stencil are tested after it runs
   // (late tests); otherwise before it, which gives the same result faster.

@@ -235,7 +235,7 @@ void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first,
 // stencil test, depth test, stencil update and depth write, in the same
 // order, without the per-pixel edge values only a shader's varyings need.
 // Shader-less, it is the stencil passes of shadow volumes and mirrors; with
-// `passingX`, the columns and depths that passed are kept for shadedSpan.
+// `passingX`, the columns and depths that passed are kept for a ShadedBatch.
 // Returns how many passed.
 int stencilSpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, bool depthOn,
                 Framebuffer& fb, RasterStats& stats, int* passingX = nullptr, float* passingDepth = nullptr) {

@@ -123,6 +123,27 @@ std::vector<SceneDraw> buildScene() {
   draws[11].state.depth = {true, CompareFunc::LessEqual, true, false};
   draws[11].runShader = true;
   draws[11].geometry = randomTriangles(400);
+  // 13 on: shaded draws without the stencil test, one per early depth loop
+  // (every depth function with and without depth writes, and no depth
+  // test), alternately run-shaded and shaded a fragment at a time.
+  const CompareFunc funcs[] = {CompareFunc::Never,   CompareFunc::Less,     CompareFunc::Equal,
+                               CompareFunc::LessEqual, CompareFunc::Greater, CompareFunc::NotEqual,
+                               CompareFunc::GreaterEqual, CompareFunc::Always};
+  for (const CompareFunc func : funcs) {
+    for (const bool write : {false, true}) {
+      SceneDraw& d = draws.emplace_back();
+      d.state.depth = {true, func, write, false};
+      d.runShader = draws.size() % 2 == 0;
+      d.geometry = randomTriangles(60);
+    }
+  }
+  for (const bool run : {false, true}) {
+    SceneDraw& d = draws.emplace_back();
+    d.state.depth = {false, CompareFunc::Less, true, false};  // no test: nothing is written
+    d.state.blend = BlendState::additive();
+    d.runShader = run;
+    d.geometry = randomTriangles(60);
+  }
   return draws;
 }
 

@@ -5,6 +5,7 @@
 // draw must reject what a run shader cannot do.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -145,6 +146,46 @@ TEST(RunShader, RunsAreOneTilesFragmentsRowByRow) {
   EXPECT_LE(longest, kTile * kTile);
   EXPECT_GT(longest, kTile);
   EXPECT_EQ(uint64_t(fragments), rast.stats().fragmentsPassed);
+}
+
+// A batch holds kMaxTileSize fragments: with 512-pixel tiles a full row
+// fills it, so a large triangle is shaded in many runs, flushed as it goes,
+// and still gets the per-fragment shader's bytes.
+TEST(RunShader, FullBatchesFlushWithinATriangle) {
+  constexpr int kWide = 600, kTall = 24;
+  // Two triangles covering the framebuffer, varyings along x and y.
+  Geometry quad;
+  const glm::vec4 corners[4] = {{-1, -1, 0.2f, 1}, {1, -1, 0.4f, 1}, {1, 1, 0.6f, 1}, {-1, 1, 0.3f, 1}};
+  for (const int c : {0, 1, 2, 0, 2, 3}) {
+    quad.clip.push_back(corners[c]);
+    std::array<float, kMaxVaryings> v{};
+    for (int i = 0; i < kVaryings; ++i) v[size_t(i)] = corners[c].x * float(i + 1) - corners[c].y;
+    quad.varyings.push_back(v);
+  }
+  auto render = [&](bool useRunShader, std::vector<int>* runCounts) {
+    Rasterizer rast(RasterConfig{1, kMaxTileSize});
+    Framebuffer fb = makeFramebuffer(kWide, kTall, 2);
+    clearAll(rast, fb);
+    RenderState state;
+    state.depth = {true, CompareFunc::Less, true, false};
+    DrawCall call = makeDraw(state, quad, useRunShader ? nullptr : fragmentShader(), kVaryings);
+    if (useRunShader) {
+      const RunShader shader = runShader();
+      call.runShader = [shader, runCounts](const FragmentRun& run, FragmentRunOut& out) {
+        runCounts->push_back(run.count);
+        shader(run, out);
+      };
+    }
+    rast.draw(fb, std::move(call));
+    rast.finish();
+    return Result{fb.color(0), fb.color(1), fb.depth(), fb.stencil()};
+  };
+  std::vector<int> runCounts;
+  expectSameBytes(render(true, &runCounts), render(false, nullptr));
+  ASSERT_FALSE(runCounts.empty());
+  EXPECT_EQ(*std::max_element(runCounts.begin(), runCounts.end()), kMaxTileSize);
+  // Each triangle covers at least half the first tile's 512 x 24 pixels.
+  EXPECT_GT(runCounts.size(), size_t(2 * 12));
 }
 
 // A target the shader leaves alone is written with zeros, as FragmentOut's
