@@ -60,11 +60,17 @@ PerspectiveWeights perspectiveWeights(const SetupTriangle& t, const double* edge
   return w;
 }
 
+// ... one varying's value from them and its three vertex values (the one
+// expression of both layouts, so that they give the same bits) ...
+inline float weightedVarying(double b0, double b1, double b2, double norm, double v0, double v1, double v2) {
+  return float((b0 * v0 + b1 * v1 + b2 * v2) * norm);
+}
+
 // ... and the n varyings they weight.
 void interpolateVaryings(const PerspectiveWeights& w, const float* vertexVaryings, int n, float* out) {
   for (int k = 0; k < n; ++k) {
-    out[k] = float((w.b[0] * vertexVaryings[k] + w.b[1] * vertexVaryings[n + k] + w.b[2] * vertexVaryings[2 * n + k]) *
-                   w.norm);
+    out[k] = weightedVarying(w.b[0], w.b[1], w.b[2], w.norm, vertexVaryings[k], vertexVaryings[n + k],
+                             vertexVaryings[2 * n + k]);
   }
 }
 
@@ -377,12 +383,12 @@ void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const float* 
   };
   float varyings[ShadedBatch::kCapacity * kMaxVaryings];
   if (call.runShader) {
-    // Varying j of fragment k at varyings[j * count + k]: interpolateVaryings'
-    // expression, one varying at a time.
+    // Varying j of fragment k at varyings[j * count + k], one varying at a
+    // time.
     for (int j = 0; j < n; ++j) {
       const double v0 = vertexVaryings[j], v1 = vertexVaryings[n + j], v2 = vertexVaryings[2 * n + j];
       float* row = varyings + size_t(j) * size_t(count);
-      for (int k = 0; k < count; ++k) row[k] = float((b0[k] * v0 + b1[k] * v1 + b2[k] * v2) * norm[k]);
+      for (int k = 0; k < count; ++k) row[k] = weightedVarying(b0[k], b1[k], b2[k], norm[k], v0, v1, v2);
     }
     const FragmentRun run{count, batch.x, batch.y, batch.depth, t.frontFacing, t.primitiveId, varyings, count};
     // Zeroed, as FragmentOut is, so that a target the shader leaves alone
@@ -492,9 +498,9 @@ struct WrappingStencilLoop {
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats) {
   const DrawCall& call = *draw.call;
+  // (A run shader cannot discard: Rasterizer::draw refuses it.)
   const bool runsShader =
-      call.runShader ? fb.colorTargetCount() > 0
-                     : call.fragmentShader && (call.shaderMayDiscard || fb.colorTargetCount() > 0);
+      (call.fragmentShader || call.runShader) && (call.shaderMayDiscard || fb.colorTargetCount() > 0);
   const bool stencilOn = call.state.stencil.enabled && fb.hasStencil();
   const bool depthOn = call.state.depth.testEnabled && fb.hasDepth();
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);

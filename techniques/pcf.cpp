@@ -53,8 +53,8 @@ int samplesParameter(const ParameterSet& parameters) {
   return int(samples);
 }
 
-// CLAMP_TO_EDGE.
-int clampToMap(const LightDepthMap& map, int t) { return std::clamp(t, 0, map.size - 1); }
+// CLAMP_TO_EDGE: texel t of a map whose last texel is `last`.
+int clampToEdge(int t, int last) { return std::clamp(t, 0, last); }
 
 // The four texels of one GL LINEAR depth comparison at continuous texel
 // coordinates (x, y), and their weights, in the order they are summed.
@@ -83,7 +83,7 @@ Comparisons compareTapsTrackingCasters(const LightDepthMap& map, const MapPoint&
   for (const glm::vec2& offset : filter.offsetsTexels) {
     const BilinearTap tap = bilinearTap(point.x + offset.x, point.y + offset.y);
     for (int c = 0; c < 4; ++c) {
-      const int tx = clampToMap(map, tap.i[c]), ty = clampToMap(map, tap.j[c]);
+      const int tx = clampToEdge(tap.i[c], map.size - 1), ty = clampToEdge(tap.j[c], map.size - 1);
       sums.totalWeight += tap.weight[c];
       const bool lit = point.depth <= map.depthAt(tx, ty);
       if (lit) {
@@ -178,7 +178,7 @@ void pcfVisibilityRun(const LightDepthMap& map, const PcfFilter& filter, int cou
       for (int k = 0; k < n; ++k) {
         const BilinearTap tap = bilinearTap(px[k] + offsetX, py[k] + offsetY);
         for (int c = 0; c < 4; ++c) {
-          const int texel = std::clamp(tap.j[c], 0, last) * size + std::clamp(tap.i[c], 0, last);
+          const int texel = clampToEdge(tap.j[c], last) * size + clampToEdge(tap.i[c], last);
           total[k] += tap.weight[c];
           // Adding +0 for an occluded tap leaves the sum's bits as skipping
           // it would (the sum starts at +0 and weights are never negative),

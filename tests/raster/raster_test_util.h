@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <random>
 #include <span>
 #include <sstream>
 #include <string>
@@ -161,6 +162,34 @@ struct Geometry {
   std::vector<std::array<float, kMaxClipPlanes>> clipDistances;   // empty or per vertex
   std::vector<uint32_t> indices;                                  // empty: 0, 1, 2, ...
 };
+
+// Where randomTriangles puts its triangles: centres uniform in
+// [-spread, spread]^2 (NDC), corners within `size` of them, NDC depth in
+// [-depth, depth], each corner scaled by a w in [0.5, 2] (so the varyings
+// interpolate perspective-correctly), and `varyings` values per vertex
+// uniform in [varyingLow, varyingHigh).
+struct RandomTriangleShape {
+  float spread = 1.0f, size = 0.3f, depth = 1.0f;
+  float varyingLow = 0.0f, varyingHigh = 1.0f;
+  int varyings = 4;
+};
+
+inline Geometry randomTriangles(std::mt19937& rng, int count, const RandomTriangleShape& shape) {
+  std::uniform_real_distribution<float> centre(-shape.spread, shape.spread), offset(-shape.size, shape.size),
+      depth(-shape.depth, shape.depth), w(0.5f, 2.0f), value(shape.varyingLow, shape.varyingHigh);
+  Geometry g;
+  for (int t = 0; t < count; ++t) {
+    const float cx = centre(rng), cy = centre(rng);
+    for (int k = 0; k < 3; ++k) {
+      const float wk = w(rng);
+      g.clip.push_back({(cx + offset(rng)) * wk, (cy + offset(rng)) * wk, depth(rng) * wk, wk});
+      std::array<float, kMaxVaryings> v{};
+      for (int i = 0; i < shape.varyings; ++i) v[size_t(i)] = value(rng);
+      g.varyings.push_back(v);
+    }
+  }
+  return g;
+}
 
 inline FragmentShader constantColorShader(glm::vec4 color) {
   return [color](const FragmentIn&, FragmentOut& out) {

@@ -29,21 +29,8 @@ struct SceneDraw {
 
 std::vector<SceneDraw> buildScene() {
   std::mt19937 rng(2024);
-  std::uniform_real_distribution<float> centre(-1.3f, 1.3f), offset(-0.3f, 0.3f), depth(-1.2f, 1.2f),
-      w(0.5f, 2.0f), unit(0.0f, 1.0f);
   auto randomTriangles = [&](int count) {
-    Geometry g;
-    for (int t = 0; t < count; ++t) {
-      const float cx = centre(rng), cy = centre(rng);
-      for (int k = 0; k < 3; ++k) {
-        const float wk = w(rng);
-        g.clip.push_back({(cx + offset(rng)) * wk, (cy + offset(rng)) * wk, depth(rng) * wk, wk});
-        std::array<float, kMaxVaryings> v{};
-        for (int i = 0; i < 4; ++i) v[i] = unit(rng);
-        g.varyings.push_back(v);
-      }
-    }
-    return g;
+    return test::randomTriangles(rng, count, {1.3f, 0.3f, 1.2f, 0.0f, 1.0f, 4});
   };
 
   std::vector<SceneDraw> draws(6);

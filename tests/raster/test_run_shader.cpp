@@ -19,20 +19,7 @@ constexpr int kW = 131, kH = 97, kVaryings = 5;
 
 Geometry randomTriangles(int count, uint32_t seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> centre(-1.1f, 1.1f), offset(-0.4f, 0.4f), depth(-0.9f, 0.9f),
-      w(0.5f, 2.0f), unit(-2.0f, 2.0f);
-  Geometry g;
-  for (int t = 0; t < count; ++t) {
-    const float cx = centre(rng), cy = centre(rng);
-    for (int k = 0; k < 3; ++k) {
-      const float wk = w(rng);
-      g.clip.push_back({(cx + offset(rng)) * wk, (cy + offset(rng)) * wk, depth(rng) * wk, wk});
-      std::array<float, kMaxVaryings> v{};
-      for (int i = 0; i < kVaryings; ++i) v[size_t(i)] = unit(rng);
-      g.varyings.push_back(v);
-    }
-  }
-  return g;
+  return test::randomTriangles(rng, count, {1.1f, 0.4f, 0.9f, -2.0f, 2.0f, kVaryings});
 }
 
 // The expression both shaders compute, from one fragment's inputs.
