@@ -112,21 +112,28 @@ expect_error "bench parameter without technique" "" bench --set kernel=3
 expect_error "bench technique and pass" "" bench --technique pcf --pass depth
 expect_error "bench bad parameter" "" bench --technique pcf --set kernel=4
 
-# Output equal to the input: refused, and the input is untouched.
-cp "$shared/scenes/box/Box.glb" "$work/box.glb"
-sum=$(sha256sum <"$work/box.glb")
-expect_error "output is the input" "" render "$work/box.glb" --out "$work/box.glb"
-[[ $(sha256sum <"$work/box.glb") == "$sum" ]] && pass || fail "input file was changed"
-cp "$work/box.glb" "$work/box-scene.exr"
-expect_error "output is the input, same extension" "" render "$work/box-scene.exr" --out "$work/box-scene.exr"
-grep -q "input" "$work/stderr" && pass || fail "the message names the input: $(cat "$work/stderr")"
-[[ $(sha256sum <"$work/box-scene.exr") == "$sum" ]] && pass || fail "input file was changed"
-# An existing output is replaced whole, never left half-written.
-expect_ok "render box" render "$work/box.glb" --width 32 --height 32 --out "$work/box.png"
-# Repeatable flags take one value each: the scene after them is still the scene.
-expect_ok "scene after --light and --set" render --technique planar-shadow --light point:1,5,1 --set offset_units=-2 \
-  "$work/box.glb" --width 32 --height 32 --out "$work/box2.png"
-grep -q "no camera in scene" "$work/stderr" && pass || fail "the scene positional was taken by --light"
+# Output equal to the input: refused, and the input is untouched. These need
+# a real scene file: the Khronos box from ../shared, skipped (as the scene
+# tests are) on a checkout without it beside.
+box=$shared/scenes/box/Box.glb
+if [[ -f $box ]]; then
+  cp "$box" "$work/box.glb"
+  sum=$(sha256sum <"$work/box.glb")
+  expect_error "output is the input" "" render "$work/box.glb" --out "$work/box.glb"
+  [[ $(sha256sum <"$work/box.glb") == "$sum" ]] && pass || fail "input file was changed"
+  cp "$work/box.glb" "$work/box-scene.exr"
+  expect_error "output is the input, same extension" "" render "$work/box-scene.exr" --out "$work/box-scene.exr"
+  grep -q "input" "$work/stderr" && pass || fail "the message names the input: $(cat "$work/stderr")"
+  [[ $(sha256sum <"$work/box-scene.exr") == "$sum" ]] && pass || fail "input file was changed"
+  # An existing output is replaced whole, never left half-written.
+  expect_ok "render box" render "$work/box.glb" --width 32 --height 32 --out "$work/box.png"
+  # Repeatable flags take one value each: the scene after them is still the scene.
+  expect_ok "scene after --light and --set" render --technique planar-shadow --light point:1,5,1 --set offset_units=-2 \
+    "$work/box.glb" --width 32 --height 32 --out "$work/box2.png"
+  grep -q "no camera in scene" "$work/stderr" && pass || fail "the scene positional was taken by --light"
+else
+  echo "SKIP: $box is missing: the input-file and scene-positional checks did not run"
+fi
 
 # --- shadowlab truth ------------------------------------------------------------
 expect_ok "truth" truth --width 96 --height 64 --out "$work/truth"
