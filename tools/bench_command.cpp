@@ -10,6 +10,7 @@
 
 #include "pipeline/passes.h"
 #include "pipeline/report/metrics.h"
+#include "raster/simd_dispatch.h"
 #include "raster/worker_pool.h"
 #include "tools/cli_common.h"
 #include "tools/commands.h"
@@ -18,6 +19,36 @@
 namespace sl::cli {
 
 namespace {
+
+// The compute bound beside the clear's memory bound: a fixed amount of
+// vectorisable float arithmetic on data that stays in L1, split over the
+// workers. Its 2-thread speedup is what this machine gives compute-bound
+// code at the time of the run, the ceiling for the rasterizer's own (on a
+// VM whose second vCPU may be shared, it varies from run to run).
+constexpr int kComputeItems = 256;
+constexpr int kComputeFloats = 1024;
+constexpr int kComputeRounds = 2000;
+
+SL_SIMD_CLONES
+float computeItem(int item) {
+  float values[kComputeFloats];
+  for (int i = 0; i < kComputeFloats; ++i) values[i] = 1.0f + float((item * kComputeFloats + i) % 97) / 97.0f;
+  for (int round = 0; round < kComputeRounds; ++round)
+    for (float& v : values) v = v * 0.999f + 0.5f * std::min(v, 1.0f);
+  float sum = 0.0f;
+  for (float v : values) sum += v;
+  return sum;
+}
+
+// Sums the items' results in a fixed order, so that the work cannot be
+// optimised away and the checksum is the same for any thread count.
+double computeBound(raster::Rasterizer& rasterizer) {
+  std::vector<float> results(kComputeItems);
+  rasterizer.parallelFor(kComputeItems, [&](int item) { results[size_t(item)] = computeItem(item); });
+  double sum = 0.0;
+  for (float r : results) sum += r;
+  return sum;
+}
 
 struct BenchFlags {
   ViewFlags view;
@@ -28,8 +59,8 @@ struct BenchFlags {
 };
 
 int runBench(const BenchFlags& flags) {
-  if (flags.pass != "depth" && flags.pass != "lambert" && flags.pass != "clear") {
-    throw UsageError("--pass: unknown pass '" + flags.pass + "' (depth, lambert or clear)");
+  if (flags.pass != "depth" && flags.pass != "lambert" && flags.pass != "clear" && flags.pass != "compute") {
+    throw UsageError("--pass: unknown pass '" + flags.pass + "' (depth, lambert, clear or compute)");
   }
   if (flags.frames < 1 || flags.frames > 100000) throw UsageError("--frames must be in [1, 100000]");
   const Technique* technique = nullptr;
@@ -54,6 +85,7 @@ int runBench(const BenchFlags& flags) {
   raster::RenderState depthState;
   depthState.depth.testEnabled = true;
   const UnshadowedTechnique lambert;
+  double checksum = 0.0;
   auto runOnce = [&] {
     if (technique) {
       technique->render(context, request, parameters, frame);
@@ -61,6 +93,8 @@ int runBench(const BenchFlags& flags) {
       raster::Framebuffer& depthTarget = context.framebuffers.get("depth", {request.width, request.height, 0, true, false});
       rasterizer.clear(depthTarget, {});
       if (flags.pass == "depth") drawDepthOnly(rasterizer, depthTarget, items, clipFromWorld, depthState);
+    } else if (flags.pass == "compute") {
+      checksum = computeBound(rasterizer);
     } else {
       lambert.render(context, request, lambert.parse(), frame);
     }
@@ -97,6 +131,10 @@ int runBench(const BenchFlags& flags) {
   line["triangles_rasterized"] = perFrame(stats.trianglesRasterized);
   line["fragments_covered"] = perFrame(stats.fragmentsCovered);
   line["fragments_passed"] = perFrame(stats.fragmentsPassed);
+  if (flags.pass == "compute" && !technique) {
+    line["compute_flops"] = uint64_t(kComputeItems) * kComputeFloats * kComputeRounds * 4;
+    line["compute_checksum"] = checksum;
+  }
   // A technique with stencil passes: its fill, from one more frame, untimed
   // (counting every fragment costs a shader per fragment).
   if (technique) {
@@ -119,7 +157,9 @@ Run addBenchCommand(CLI::App& app) {
       "bench", "time one pass, or a technique's whole frame, over K frames and print one JSON line");
   addViewFlags(*command, flags->view);
   CLI::Option* pass =
-      command->add_option("--pass", flags->pass, "depth (depth-only, as a shadow map), lambert (the unshadowed camera pass) or clear (a depth clear alone: the memory bound)")
+      command->add_option("--pass", flags->pass, "depth (depth-only, as a shadow map), lambert (the unshadowed camera pass), clear (a depth clear "
+                          "alone: the memory bound) or compute (float arithmetic in L1 over the workers: the compute "
+                          "bound)")
           ->capture_default_str();
   command->add_option("--technique", flags->technique,
                       "time a whole frame of this technique (see 'shadowlab techniques') instead of --pass")

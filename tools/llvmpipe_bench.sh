@@ -33,7 +33,7 @@ if [[ ! -f $build/CMakeCache.txt ]]; then
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
 peer=$build/tools/peer/shadowlab-peer
-if ! cmake --build "$build" --target shadowlab-peer -j2 >"$build/.llvmpipe_bench_build.log" 2>&1 || [[ ! -x $peer ]]; then
+if ! cmake --build "$build" --target shadowlab-peer shadowlab -j2 >"$build/.llvmpipe_bench_build.log" 2>&1 || [[ ! -x $peer ]]; then
   if ! grep -q '^OPENGL_egl_LIBRARY:FILEPATH=/' "$build/CMakeCache.txt" ||
     ! grep -q '^OPENGL_opengl_LIBRARY:FILEPATH=/' "$build/CMakeCache.txt"; then
     echo "llvmpipe_bench: shadowlab-peer is not built: Mesa's GL and EGL development files are missing" \
@@ -71,6 +71,19 @@ for entry in "${scenes[@]}"; do
 done
 rm -f "$out/.stderr"
 
+# The machine's own 2-thread speedups at the time of the run, the ceilings
+# for the passes': compute-bound code (`shadowlab bench --pass compute`) and
+# memory-bound (a 4096 x 4096 depth clear, 64 MiB, beyond the caches). On a
+# VM whose second vCPU is shared they vary from run to run.
+machine=$out/machine.jsonl
+: >"$machine"
+for pass in compute clear; do
+  for threads in 1 2; do
+    "$build/tools/shadowlab" bench --pass "$pass" --width 4096 --height 4096 --threads "$threads" --frames 9 \
+      2>/dev/null | sed "s/^{/{\"bound\":\"$pass\",/" >>"$machine"
+  done
+done
+
 # One number or string of a JSON line (flat, as the peer prints it).
 field() {  # line key
   local v
@@ -86,8 +99,8 @@ short() { awk -v x="$1" 'BEGIN { printf "%.2g", x }'; }
 # each side from 1 to 2 threads on the 2-thread rows.
 table=$out/table.md
 {
-  echo "| scene | workload | threads | shadowlab ms | llvmpipe ms | ratio | shadowlab 2t speedup | llvmpipe 2t speedup | agreement |"
-  echo "|---|---|---|---:|---:|---:|---:|---:|---|"
+  echo "| scene | workload | threads | shadowlab ms | llvmpipe ms | ratio | paired ratio | shadowlab 2t speedup | llvmpipe 2t speedup | agreement |"
+  echo "|---|---|---|---:|---:|---:|---:|---:|---:|---|"
   declare -A one_sl one_gl
   while IFS= read -r line; do
     name=$(field "$line" name)
@@ -110,19 +123,34 @@ table=$out/table.md
       agreement+=", shade $(field "$line" shade_differ) (max $(short "$(field "$line" shade_max_diff)"))"
     [[ $workload == stencil ]] &&
       agreement+=", stencil $(field "$line" stencil_differ) (nonzero $(field "$line" stencil_nonzero_shadowlab)/$(field "$line" stencil_nonzero_llvmpipe))"
-    printf '| %s (%s tris) | %s | %s | %.1f | %.1f | %.2f | %s | %s | %s |\n' "$name" "$(field "$line" triangles)" \
-      "$workload" "$threads" "$sl" "$gl" "$(field "$line" ratio)" "$speed_sl" "$speed_gl" "$agreement"
+    printf '| %s (%s tris) | %s | %s | %.1f | %.1f | %.2f | %.2f | %s | %s | %s |\n' "$name" "$(field "$line" triangles)" \
+      "$workload" "$threads" "$sl" "$gl" "$(field "$line" ratio)" "$(field "$line" paired_ratio)" "$speed_sl" \
+      "$speed_gl" "$agreement"
   done <"$results"
   echo
   echo "ratio = llvmpipe ms / shadowlab ms (above 1: shadowlab is faster); medians of $frames alternating runs."
+  echo "paired ratio = the median of the ratios of each back-to-back pair of runs (less moved by the machine's"
+  echo "slow spells, which slow both runs of a pair)."
   echo "agreement: coverage +N/-M = pixels written by shadowlab only / by llvmpipe only; depth A / B = pixels"
   echo "where both wrote and depths differ by more than 1e-6 / by more than 1e-4 (a different surface); shade ="
   echo "pixels whose Lambert * lit differs by more than 1/256; stencil = pixels whose counts differ (nonzero"
   echo "counts shadowlab/llvmpipe)."
   echo
-  echo "CPU: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores;" \
+  # The family and model too: a VM's "AMD EPYC" may be a Zen 4 (family 25) one day and a Zen 5
+  # (26) the next, and the ratios move with it.
+  echo "CPU: $(lscpu | sed -n 's/^Model name: *//p' | head -1)" \
+    "(family $(sed -n 's/^cpu family[[:space:]]*: //p' /proc/cpuinfo | head -1)," \
+    "model $(sed -n 's/^model[[:space:]]*: //p' /proc/cpuinfo | head -1)), $(nproc) cores;" \
     "SIMD flags: $(lscpu | sed -n 's/^Flags: *//p' | tr ' ' '\n' | grep -x 'sse4_2\|avx\|avx2\|fma\|avx512[a-z]*' |
       tr '\n' ' ')"
+  speedup_of() {  # bound: the 2-thread speedup of the median
+    local one two
+    one=$(grep "\"bound\":\"$1\"" "$machine" | grep '"threads":1,' | head -1)
+    two=$(grep "\"bound\":\"$1\"" "$machine" | grep '"threads":2,' | head -1)
+    awk -v a="$(field "$one" median_ms)" -v b="$(field "$two" median_ms)" 'BEGIN { if (b > 0) printf "%.2f", a / b }'
+  }
+  echo "The machine's own 2-thread speedup at the time: compute-bound $(speedup_of compute)" \
+    "(\`shadowlab bench --pass compute\`), memory-bound $(speedup_of clear) (a 4096 x 4096 depth clear)."
   last=$(tail -n1 "$results")
   echo "Mesa: $(field "$last" gl_version | grep -o 'Mesa.*'), renderer $(field "$last" gl_renderer);" \
     "load average before / after: $load_before / $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -67,6 +67,15 @@ expect_ok "bench clear" bench --pass clear --width 128 --height 128 --frames 2
 grep -q '"pass":"clear"' "$work/stdout" && grep -q '"fragments_covered":0,' "$work/stdout" && pass ||
   fail "bench clear draws nothing"
 expect_ok "bench lambert" bench --pass lambert --width 64 --height 64 --frames 1
+# The compute bound: 256 items of 1024 floats, 2000 rounds of 4 operations; its checksum is summed
+# in a fixed order, so one and two threads print the same one.
+for threads in 1 2; do
+  expect_ok "bench compute, $threads threads" bench --pass compute --threads "$threads" --frames 1
+  grep -o '"compute_checksum":[^,}]*' "$work/stdout" >"$work/checksum-$threads"
+  grep -q '"compute_flops":2097152000' "$work/stdout" && pass || fail "bench compute counts its operations"
+done
+[[ -s $work/checksum-1 ]] && ! grep -q ':0$' "$work/checksum-1" && cmp -s "$work/checksum-1" "$work/checksum-2" && pass \
+  || fail "bench compute: the checksum is nonzero and the same for 1 and 2 threads ($(cat "$work"/checksum-*))"
 expect_ok "bench technique" bench --technique pcf --set kernel=3 --width 64 --height 64 --frames 1
 grep -q '"pass":"frame","technique":"pcf"' "$work/stdout" && pass || fail "bench --technique names the technique"
 ! grep -q stencil_fill "$work/stdout" && pass || fail "bench pcf has no stencil fill"

@@ -42,17 +42,23 @@ double millisecondsOf(const std::function<void()>& run) {
 }
 
 // One warm-up each, then shadowlab and llvmpipe in turn, `frames` times:
-// whatever else the machine does falls on both alike.
-std::pair<double, double> alternate(const std::function<void()>& shadowlab, const std::function<void()>& llvmpipe,
-                                    int frames) {
+// whatever else the machine does falls on both alike. The times of each
+// side, and the median of the pairs' ratios (llvmpipe / shadowlab, each
+// pair run back to back): a slow spell of the machine slows both runs of a
+// pair, so this ratio moves less with it than the ratio of the medians.
+struct Timings {
+  double shadowlabMs, llvmpipeMs, pairedRatio;
+};
+Timings alternate(const std::function<void()>& shadowlab, const std::function<void()>& llvmpipe, int frames) {
   shadowlab();
   llvmpipe();
-  std::vector<double> a, b;
+  std::vector<double> a, b, ratios;
   for (int i = 0; i < frames; ++i) {
     a.push_back(millisecondsOf(shadowlab));
     b.push_back(millisecondsOf(llvmpipe));
+    ratios.push_back(b.back() / a.back());
   }
-  return {median(a), median(b)};
+  return {median(a), median(b), median(ratios)};
 }
 
 std::vector<std::string> workloadsOf(const std::string& name) {
@@ -72,7 +78,7 @@ int run(const Flags& flags) {
 
   bool mapDrawn = false;
   for (const std::string& workload : workloads) {
-    std::pair<double, double> ms;
+    Timings ms{};
     Planes a, b;
     const auto timed = [&](const std::function<void()>& shadowlabRun, const std::function<void()>& llvmpipeRun) {
       shadowlab.resetStats();
@@ -108,9 +114,10 @@ int run(const Flags& flags) {
         {"height", a.height},
         {"threads", threads},
         {"frames", flags.frames},
-        {"shadowlab_ms", ms.first},
-        {"llvmpipe_ms", ms.second},
-        {"ratio", ms.second / ms.first},
+        {"shadowlab_ms", ms.shadowlabMs},
+        {"llvmpipe_ms", ms.llvmpipeMs},
+        {"ratio", ms.llvmpipeMs / ms.shadowlabMs},
+        {"paired_ratio", ms.pairedRatio},
     };
     // shadowlab's work per run (the warm-up and every timed run did the same).
     const uint64_t runs = uint64_t(flags.frames) + 1;
