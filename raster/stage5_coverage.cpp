@@ -186,23 +186,26 @@ constexpr int kBandRows = 8;
 bool classifyBand(const SetupTriangle& t, int xa, int xb, int ya, int yb, unsigned& partialEdges) {
   partialEdges = 0;
   for (int i = 0; i < 3; ++i) {
-    const int64_t c00 = biasedEdge(t, i, xa, ya), c10 = biasedEdge(t, i, xb, ya);
-    const int64_t c01 = biasedEdge(t, i, xa, yb), c11 = biasedEdge(t, i, xb, yb);
+    // The corners from one evaluation and the steps: the same integers.
+    const int64_t c00 = biasedEdge(t, i, xa, ya), across = t.stepX[i] * (xb - xa), down = t.stepY[i] * (yb - ya);
+    const int64_t c10 = c00 + across, c01 = c00 + down, c11 = c10 + down;
     if (std::max({c00, c10, c01, c11}) < 0) return false;
     if (std::min({c00, c10, c01, c11}) < 0) partialEdges |= 1u << i;
   }
   return true;
 }
 
-// The covered pixels of row y within [xa, xb], exactly, testing only the
-// edges in partialEdges: each edge function is affine in x, so
-// "E_i(x) - bias_i >= 0" is a half-line of x found by one integer division,
-// and the span is the intersection of the half-lines.
-bool coveredSpan(const SetupTriangle& t, int xa, int xb, int y, unsigned partialEdges, int& first, int& last) {
+// The covered pixels of a row within [xa, xb], exactly, testing only the
+// edges in partialEdges, from rowStart[i], biased edge i at (xa, row): each
+// edge function is affine in x, so "E_i(x) - bias_i >= 0" is a half-line of
+// x found by one integer division, and the span is the intersection of the
+// half-lines.
+bool coveredSpan(const SetupTriangle& t, int xa, int xb, const int64_t* rowStart, unsigned partialEdges, int& first,
+                 int& last) {
   int64_t lo = xa, hi = xb;
   for (int i = 0; i < 3; ++i) {
     if (!(partialEdges & (1u << i))) continue;
-    const int64_t base = biasedEdge(t, i, xa, y);
+    const int64_t base = rowStart[i];
     const int64_t step = t.stepX[i];
     if (step == 0) {
       if (base < 0) return false;
@@ -553,9 +556,14 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
     const int bandEnd = std::min(yb, bandY + kBandRows - 1);
     unsigned partialEdges = 0b111;
     if (!small && !classifyBand(t, xa, xb, bandY, bandEnd, partialEdges)) continue;
+    // Biased edge values at the start of each row, stepped down the band
+    // (integer steps: exact).
+    int64_t rowStart[3];
+    for (int i = 0; i < 3; ++i) rowStart[i] = biasedEdge(t, i, xa, bandY);
     for (int y = bandY; y <= bandEnd; ++y) {
       int first = xa, last = xb;
-      if (!partialEdges || coveredSpan(t, xa, xb, y, partialEdges, first, last)) span(y, first, last);
+      if (!partialEdges || coveredSpan(t, xa, xb, rowStart, partialEdges, first, last)) span(y, first, last);
+      for (int i = 0; i < 3; ++i) rowStart[i] += t.stepY[i];
     }
   }
   if (shadedEarly) shadeBatch(draw, t, triangleVaryings, batch, fb);
