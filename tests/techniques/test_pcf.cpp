@@ -2,6 +2,7 @@
 // Poisson disk, and on the default scene: fractions in [0, 1], exactly the
 // hard shadow map wherever the kernel sees one state, determinism, refusals.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <random>
 
@@ -134,6 +135,55 @@ TEST(Pcf, RunGivesPcfSampleBitForBit) {
       partial += tracked > 0.0f && tracked < 1.0f;
     }
     EXPECT_GT(partial, kPoints / 4) << assignments[0];  // the comparisons disagree at many points
+  }
+}
+
+// One GL LINEAR depth comparison written out from the spec (GL 4.5 §8.14.2
+// and §8.23.1), independent of techniques/pcf.cpp: the 2 x 2 texels around
+// (x, y) - 0.5 clamped to the edge, each 1 where depth <= texel, weighted by
+// the fractional position.
+float glLinearComparison(const LightDepthMap& map, float x, float y, float depth) {
+  const float u = x - 0.5f, v = y - 0.5f;
+  const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
+  const float alpha = u - std::floor(u), beta = v - std::floor(v);
+  auto result = [&](int i, int j) {
+    const int ci = std::clamp(i, 0, map.size - 1), cj = std::clamp(j, 0, map.size - 1);
+    return depth <= map.depthAt(ci, cj) ? 1.0f : 0.0f;
+  };
+  return (1 - alpha) * (1 - beta) * result(i0, j0) + alpha * (1 - beta) * result(i0 + 1, j0) +
+         (1 - alpha) * beta * result(i0, j0 + 1) + alpha * beta * result(i0 + 1, j0 + 1);
+}
+
+// The run form on a random map against that formula, averaged over the
+// filter's taps: every point partly inside, outside and on the map's edges.
+TEST(Pcf, RunIsTheMeanOfGlLinearComparisons) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f), coordinate(-3.0f, float(kMapSide) + 3.0f);
+  LightDepthMap map;
+  map.size = kMapSide;
+  for (int i = 0; i < kMapSide * kMapSide; ++i) map.depth.push_back(unit(rng));
+  constexpr int kPoints = 500;
+  std::vector<float> x, y, depth;
+  for (int i = 0; i < kPoints; ++i) {
+    x.push_back(coordinate(rng));
+    y.push_back(coordinate(rng));
+    depth.push_back(unit(rng));
+  }
+  for (const auto& assignments : std::vector<std::vector<std::string>>{
+           {"kernel=1"}, {"kernel=3"}, {"kernel=5"}, {"taps=poisson", "kernel=7", "samples=24"}}) {
+    const PcfFilter filter = filterOf(assignments);
+    std::vector<float> run(kPoints, -1.0f);
+    pcfVisibilityRun(map, filter, kPoints, x.data(), y.data(), depth.data(), run.data());
+    int partial = 0;
+    for (int i = 0; i < kPoints; ++i) {
+      float sum = 0.0f;
+      for (const glm::vec2& offset : filter.offsetsTexels)
+        sum += glLinearComparison(map, x[size_t(i)] + offset.x, y[size_t(i)] + offset.y, depth[size_t(i)]);
+      const float expected = sum / float(filter.offsetsTexels.size());
+      EXPECT_NEAR(run[size_t(i)], expected, kWeightTolerance) << assignments[0] << " point " << i;
+      partial += expected > 0.0f && expected < 1.0f;
+    }
+    EXPECT_GT(partial, kPoints / 4) << assignments[0];
   }
 }
 
