@@ -181,13 +181,14 @@ int64_t biasedEdge(const SetupTriangle& t, int i, int x, int y) {
 // is non-negative at all four corners holds for every pixel of the band and
 // is not evaluated in its rows.
 constexpr int kBandRows = 8;
-// Bit i set: edge i may exclude pixels of the band [xa, xb] x [ya, yb].
-// Returns false when one edge excludes them all.
-bool classifyBand(const SetupTriangle& t, int xa, int xb, int ya, int yb, unsigned& partialEdges) {
+// Bit i set: edge i may exclude pixels of the band [xa, xa + width] x
+// [ya, ya + height], whose corner (xa, ya) has the biased edge values
+// corner[i]. Returns false when one edge excludes them all.
+bool classifyBand(const SetupTriangle& t, const int64_t* corner, int width, int height, unsigned& partialEdges) {
   partialEdges = 0;
   for (int i = 0; i < 3; ++i) {
-    // The corners from one evaluation and the steps: the same integers.
-    const int64_t c00 = biasedEdge(t, i, xa, ya), across = t.stepX[i] * (xb - xa), down = t.stepY[i] * (yb - ya);
+    // The other corners from the steps: the same integers.
+    const int64_t c00 = corner[i], across = t.stepX[i] * width, down = t.stepY[i] * height;
     const int64_t c10 = c00 + across, c01 = c00 + down, c11 = c10 + down;
     if (std::max({c00, c10, c01, c11}) < 0) return false;
     if (std::min({c00, c10, c01, c11}) < 0) partialEdges |= 1u << i;
@@ -554,12 +555,12 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   const bool small = yb - ya < kBandRows && xb - xa < kBandRows;
   for (int bandY = ya; bandY <= yb; bandY += kBandRows) {
     const int bandEnd = std::min(yb, bandY + kBandRows - 1);
-    unsigned partialEdges = 0b111;
-    if (!small && !classifyBand(t, xa, xb, bandY, bandEnd, partialEdges)) continue;
-    // Biased edge values at the start of each row, stepped down the band
-    // (integer steps: exact).
+    // Biased edge values at the start of each row, from the band's corner
+    // and stepped down the band (integer steps: exact).
     int64_t rowStart[3];
     for (int i = 0; i < 3; ++i) rowStart[i] = biasedEdge(t, i, xa, bandY);
+    unsigned partialEdges = 0b111;
+    if (!small && !classifyBand(t, rowStart, xb - xa, bandEnd - bandY, partialEdges)) continue;
     for (int y = bandY; y <= bandEnd; ++y) {
       int first = xa, last = xb;
       if (!partialEdges || coveredSpan(t, xa, xb, rowStart, partialEdges, first, last)) span(y, first, last);

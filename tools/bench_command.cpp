@@ -28,6 +28,7 @@ namespace {
 constexpr int kComputeItems = 256;
 constexpr int kComputeFloats = 1024;
 constexpr int kComputeRounds = 2000;
+constexpr int kComputeOperationsPerUpdate = 4;  // v * 0.999 + 0.5 * min(v, 1)
 
 SL_SIMD_CLONES
 float computeItem(int item) {
@@ -131,8 +132,8 @@ int runBench(const BenchFlags& flags) {
   line["triangles_rasterized"] = perFrame(stats.trianglesRasterized);
   line["fragments_covered"] = perFrame(stats.fragmentsCovered);
   line["fragments_passed"] = perFrame(stats.fragmentsPassed);
-  if (flags.pass == "compute" && !technique) {
-    line["compute_flops"] = uint64_t(kComputeItems) * kComputeFloats * kComputeRounds * 4;
+  if (flags.pass == "compute") {  // (--technique excludes --pass)
+    line["compute_flops"] = uint64_t(kComputeItems) * kComputeFloats * kComputeRounds * kComputeOperationsPerUpdate;
     line["compute_checksum"] = checksum;
   }
   // A technique with stencil passes: its fill, from one more frame, untimed

@@ -144,8 +144,9 @@ TEST(Pcf, RunGivesPcfSampleBitForBit) {
 // the fractional position.
 float glLinearComparison(const LightDepthMap& map, float x, float y, float depth) {
   const float u = x - 0.5f, v = y - 0.5f;
-  const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
-  const float alpha = u - std::floor(u), beta = v - std::floor(v);
+  const float floorU = std::floor(u), floorV = std::floor(v);
+  const int i0 = int(floorU), j0 = int(floorV);
+  const float alpha = u - floorU, beta = v - floorV;
   auto result = [&](int i, int j) {
     const int ci = std::clamp(i, 0, map.size - 1), cj = std::clamp(j, 0, map.size - 1);
     return depth <= map.depthAt(ci, cj) ? 1.0f : 0.0f;
