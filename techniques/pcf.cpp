@@ -53,8 +53,12 @@ int samplesParameter(const ParameterSet& parameters) {
   return int(samples);
 }
 
-// CLAMP_TO_EDGE: texel t of a map whose last texel is `last`.
-int clampToEdge(int t, int last) { return std::clamp(t, 0, last); }
+// CLAMP_TO_EDGE: texel t of a map whose last texel is `last`. Written with
+// values, not std::clamp: std::clamp returns a reference to one of its
+// arguments, a load through a chosen pointer that GCC's data-reference
+// analysis cannot vectorise, which left pcfVisibilityRun's loop scalar and
+// branching.
+int clampToEdge(int t, int last) { return t < 0 ? 0 : (t > last ? last : t); }
 
 // The four texels of one GL LINEAR depth comparison at continuous texel
 // coordinates (x, y), and their weights, in the order they are summed.
