@@ -282,6 +282,67 @@ void setupAllChunks(WorkerPool& pool, std::span<DrawWork> draws, const TileGrid&
 // Stages 5 and 6 for one tile: it walks draws, chunks and bins in submission
 // order. Tiles are disjoint, so workers never touch the same pixel; only the
 // tile that holds the debug pixel writes to debugLog.
+// Visible-only shading's record of a tile (stage5_coverage.h): the triangles
+// tested so far, and per pixel the one whose fragment passed last.
+class TileVisibility {
+ public:
+  explicit TileVisibility(const TileRect& rect) : rect_(rect), width_(rect.x1 - rect.x0) {}
+
+  // Out of line: inlined, it slowed the tile loop of every other pass
+  // (the box field's depth pass by 3 %).
+  [[gnu::noinline]] void test(const DrawWork& work, const Chunk& chunk, const PackedTriangle& packed, const SetupTriangle& t,
+            Framebuffer& fb, RasterStats& stats) {
+    if (winners_.empty()) winners_.assign(size_t(width_) * size_t(rect_.y1 - rect_.y0), kNone);
+    const VisibilityRecord record{winners_.data(), int32_t(triangles_.size())};
+    rasterizeTriangle(work.exec, t, nullptr, rect_, fb, stats, &record);
+    triangles_.push_back({&work, &chunk, &packed});
+  }
+
+  // Shades each recorded triangle's pixels, in the order the triangles came
+  // and each one's pixels row by row; then forgets them.
+  void shade(Framebuffer& fb) {
+    if (triangles_.empty()) return;
+    // Counting sort of the pixels by winner.
+    std::vector<uint32_t> start(triangles_.size() + 1, 0);
+    for (const int32_t w : winners_)
+      if (w != kNone) ++start[size_t(w) + 1];
+    for (size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+    std::vector<int32_t> x(start.back()), y(start.back());
+    std::vector<uint32_t> next(start.begin(), start.end() - 1);
+    for (int row = rect_.y0, p = 0; row < rect_.y1; ++row) {
+      for (int column = rect_.x0; column < rect_.x1; ++column, ++p) {
+        const int32_t w = winners_[size_t(p)];
+        if (w == kNone) continue;
+        const uint32_t k = next[size_t(w)]++;
+        x[k] = column;
+        y[k] = row;
+      }
+    }
+    for (size_t i = 0; i < triangles_.size(); ++i) {
+      const int count = int(start[i + 1] - start[i]);
+      if (count == 0) continue;
+      const Recorded& r = triangles_[i];
+      const SetupTriangle t = unpack(*r.packed);
+      shadeVisible(r.work->exec, t, r.chunk->varyings.data() + t.varyingOffset, x.data() + start[i],
+                   y.data() + start[i], count, fb);
+    }
+    triangles_.clear();
+    std::fill(winners_.begin(), winners_.end(), kNone);
+  }
+
+ private:
+  static constexpr int32_t kNone = -1;
+  struct Recorded {
+    const DrawWork* work;
+    const Chunk* chunk;
+    const PackedTriangle* packed;
+  };
+  TileRect rect_;
+  int width_;
+  std::vector<int32_t> winners_;  // the tile's pixels row by row; kNone where no fragment passed
+  std::vector<Recorded> triangles_;
+};
+
 void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid, Framebuffer& fb,
                 const RasterConfig& config, uint64_t batch, RasterStats& stats, std::vector<std::string>& debugLog) {
   const int tx = tile % grid.tilesX, ty = tile / grid.tilesX;
@@ -294,8 +355,15 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
                         std::to_string(py) + ") in tile " + std::to_string(tile) + " of a " +
                         std::to_string(fb.width()) + "x" + std::to_string(fb.height()) + " framebuffer");
   }
+  // The traced tile and the reference path shade every fragment as it
+  // passes, so that the trace shows each triangle's color.
+  TileVisibility visibility(rect);
   for (size_t d = 0; d < draws.size(); ++d) {
     const DrawWork& w = draws[d];
+    const bool visibleOnly = !traced && !config.referencePath && shadesVisibleOnly(w.call, fb);
+    // A draw that may write color in another way comes after the colors of
+    // the triangles recorded before it.
+    if (!visibleOnly && (w.call.fragmentShader || w.call.runShader)) visibility.shade(fb);
     for (size_t c = 0; c < w.chunkCount; ++c) {
       const Chunk& chunk = w.chunks[c];
       const uint32_t end = chunk.bins.offsets[size_t(tile) + 1];
@@ -307,7 +375,12 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
           __builtin_prefetch(next);
           __builtin_prefetch(reinterpret_cast<const char*>(next) + sizeof(PackedTriangle) - 1);
         }
-        const SetupTriangle t = unpack(chunk.triangles[chunk.bins.entries[e]]);
+        const PackedTriangle& packed = chunk.triangles[chunk.bins.entries[e]];
+        const SetupTriangle t = unpack(packed);
+        if (visibleOnly) {
+          visibility.test(w, chunk, packed, t, fb, stats);
+          continue;
+        }
         const float* varyings = chunk.varyings.data() + t.varyingOffset;
         const PixelSnapshot before = traced ? snapshot(fb, px, py) : PixelSnapshot{};
         if (config.referencePath) {
@@ -319,6 +392,7 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
       }
     }
   }
+  visibility.shade(fb);
 }
 
 }  // namespace

@@ -307,6 +307,29 @@ int earlyDepthSpan(const DrawExecution& draw, const SetupTriangle& t, int first,
 
 using EarlyDepthSpanFn = int (*)(const DrawExecution&, const SetupTriangle&, int, int, int, float*, int*, float*);
 
+// Visible-only shading's first pass over a span (stage5_coverage.h): the
+// early depth test and depth write of earlyDepthSpan, recording `id` where a
+// fragment passes instead of keeping it. Branch-free, like depthOnlySpan.
+template <CompareFunc Func, bool WriteDepth>
+SL_SIMD_CLONES
+uint32_t visibilitySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
+                        int32_t* winnerAtFirst, int32_t id) {
+  const double row = rowDepth(t, y);
+  uint32_t passed = 0;
+  for (int x = first; x <= last; ++x) {
+    const float depth = depthInRow(draw, t, row, x);
+    const bool pass = Func == CompareFunc::Always || compare<float>(Func, depth, depthRow[x]);
+    if constexpr (WriteDepth) depthRow[x] = pass ? depth : depthRow[x];
+    int32_t& winner = winnerAtFirst[x - first];
+    winner = pass ? id : winner;
+    passed += pass;
+  }
+  return passed;
+}
+
+using VisibilitySpanFn = uint32_t (*)(const DrawExecution&, const SetupTriangle&, int, int, int, float*, int32_t*,
+                                      int32_t);
+
 // Shaded fragments with early tests (every technique's camera pass, and the
 // mirrors' stencil-masked passes): processFragment's tests, varyings, shader
 // and color write, as sweeps over a batch of fragments. The tests run row by
@@ -493,6 +516,10 @@ struct EarlyDepthLoop {
   static constexpr EarlyDepthSpanFn fn = earlyDepthSpan<Func, WriteDepth>;
 };
 template <CompareFunc Func, bool WriteDepth>
+struct VisibilityLoop {
+  static constexpr VisibilitySpanFn fn = visibilitySpan<Func, WriteDepth>;
+};
+template <CompareFunc Func, bool WriteDepth>
 struct WrappingStencilLoop {
   static constexpr WrappingStencilSpanFn fn = wrappingStencilSpan<Func, WriteDepth>;
 };
@@ -500,7 +527,7 @@ struct WrappingStencilLoop {
 }  // namespace
 
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
-                       const TileRect& tile, Framebuffer& fb, RasterStats& stats) {
+                       const TileRect& tile, Framebuffer& fb, RasterStats& stats, const VisibilityRecord* record) {
   const DrawCall& call = *draw.call;
   // (A run shader cannot discard: Rasterizer::draw refuses it.)
   const bool runsShader =
@@ -526,7 +553,11 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
       stencilWriteMask = face.writeMask;
     }
   }
-  const bool shadedEarly = runsShader && !call.shaderMayDiscard && fb.colorTargetCount() > 0;
+  const bool shadedEarly = runsShader && !call.shaderMayDiscard && fb.colorTargetCount() > 0 && !record;
+  const VisibilitySpanFn visibility =
+      !record ? nullptr
+      : depthOn ? spanLoopFor<VisibilityLoop>(call.state.depth.func, call.state.depth.writeMask)
+                : VisibilityLoop<CompareFunc::Always, false>::fn;
   const EarlyDepthSpanFn earlyDepth =
       depthOn ? spanLoopFor<EarlyDepthLoop>(call.state.depth.func, call.state.depth.writeMask)
               : EarlyDepthLoop<CompareFunc::Always, false>::fn;
@@ -539,6 +570,11 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
       wrapping(draw, t, first, last, y, passStep, failStep, stencilWriteMask, fb, stats);
     } else if (!runsShader && stencilOn) {
       stencilSpan(draw, t, first, last, y, depthOn, fb, stats);
+    } else if (visibility) {
+      float* depthRow = depthOn ? fb.depth().data() + fb.pixelIndex(0, y) : nullptr;
+      int32_t* winnerAtFirst =
+          record->tileWinners + size_t(y - tile.y0) * size_t(tile.x1 - tile.x0) + size_t(first - tile.x0);
+      stats.fragmentsPassed += visibility(draw, t, first, last, y, depthRow, winnerAtFirst, record->id);
     } else if (shadedEarly) {
       if (batch.count + (last - first + 1) > ShadedBatch::kCapacity) shadeBatch(draw, t, triangleVaryings, batch, fb);
       testSpanIntoBatch(draw, t, first, last, y, stencilOn, earlyDepth, depthOn, fb, stats, batch);
@@ -568,6 +604,28 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
     }
   }
   if (shadedEarly) shadeBatch(draw, t, triangleVaryings, batch, fb);
+}
+
+bool shadesVisibleOnly(const DrawCall& call, const Framebuffer& fb) {
+  const RenderState& state = call.state;
+  const bool shaded = (call.fragmentShader || call.runShader) && fb.colorTargetCount() > 0;
+  const bool overwrites =
+      !state.blend.enabled && state.colorMask.r && state.colorMask.g && state.colorMask.b && state.colorMask.a;
+  return shaded && overwrites && !call.shaderMayDiscard && !(state.stencil.enabled && fb.hasStencil());
+}
+
+void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings, const int32_t* x,
+                  const int32_t* y, int count, Framebuffer& fb) {
+  ShadedBatch batch;
+  for (int start = 0; start < count; start += ShadedBatch::kCapacity) {
+    batch.count = std::min(ShadedBatch::kCapacity, count - start);
+    for (int k = 0; k < batch.count; ++k) {
+      batch.x[k] = x[start + k];
+      batch.y[k] = y[start + k];
+      batch.depth[k] = fragmentDepth(draw, t, batch.x[k], batch.y[k]);
+    }
+    shadeBatch(draw, t, triangleVaryings, batch, fb);
+  }
 }
 
 }  // namespace sl::raster

@@ -28,11 +28,38 @@ struct DrawExecution {
   float depthClampMax = std::numeric_limits<float>::infinity();
 };
 
+// Visible-only shading's first pass for one triangle (below): where a
+// fragment passes, `id` goes to its pixel of tileWinners, the tile's pixels
+// row by row.
+struct VisibilityRecord {
+  int32_t* tileWinners;
+  int32_t id;
+};
+
 // The fast path: exact covered spans per row, and a specialised loop per
 // kind of span: depth-only, stencil-only, shadow volumes' wrapping stencil,
-// and shaded with early tests.
+// and shaded with early tests. With a record, a draw that shadesVisibleOnly
+// runs the tests and depth writes and records what passes, unshaded.
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
-                       const TileRect& tile, Framebuffer& fb, RasterStats& stats);
+                       const TileRect& tile, Framebuffer& fb, RasterStats& stats,
+                       const VisibilityRecord* record = nullptr);
+
+// Visible-only shading. An opaque shaded draw (a shader that cannot
+// discard, no blending, every color channel written, no stencil test) leaves
+// in each pixel the color of the last of its fragments to pass the depth test
+// there: later ones overwrite it. So a tile may run the tests of all such
+// triangles first, recording per pixel the triangle whose fragment passed
+// last, and then shade only those fragments: the same bytes as shading every
+// fragment that passes, as it passes, with one shader run per pixel where
+// triangles overlap. The shaders have no side effects (they only return
+// colors), so the fragments left unshaded cannot be observed (GL 4.5 §14.9,
+// §17.3: early tests; the invocation count is not part of the result).
+bool shadesVisibleOnly(const DrawCall& call, const Framebuffer& fb);
+
+// The second pass for one triangle: shades its fragments at the `count`
+// pixels (x[k], y[k]) it won and writes their colors.
+void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings, const int32_t* x,
+                  const int32_t* y, int count, Framebuffer& fb);
 
 // The reference path: every pixel of the bounds tested on its own, every
 // fragment through the general per-fragment code. Slower, obviously right;

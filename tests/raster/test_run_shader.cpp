@@ -100,7 +100,8 @@ TEST(RunShader, GivesEachFragmentWhatTheFragmentShaderGives) {
 
 // Runs hold one triangle's fragments in one tile, row by row with columns
 // increasing, at most kMaxTileSize of them; a small triangle's rows make one
-// run.
+// run. An opaque draw is shaded visible-only (stage5_coverage.h): each
+// pixel's last passing fragment once, and no fragment a later one covered.
 TEST(RunShader, RunsAreOneTilesFragmentsRowByRow) {
   constexpr int kTile = 16;
   Rasterizer rast(RasterConfig{1, kTile});
@@ -111,9 +112,11 @@ TEST(RunShader, RunsAreOneTilesFragmentsRowByRow) {
   DrawCall call = makeDraw(state, randomTriangles(50, 9), nullptr, kVaryings);
   int runs = 0, longest = 0, fragments = 0, multiRow = 0;
   bool ordered = true;
+  std::vector<int> timesShaded(size_t(kW) * kH, 0);
   call.runShader = [&](const FragmentRun& run, FragmentRunOut& out) {
     ++runs;
     fragments += run.count;
+    for (int k = 0; k < run.count; ++k) ++timesShaded[size_t(run.y[k]) * kW + size_t(run.x[k])];
     longest = std::max(longest, run.count);
     ordered = ordered && run.count >= 1 && run.stride >= run.count && out.color[1] == nullptr;
     for (int k = 0; k < run.count; ++k) {
@@ -132,7 +135,15 @@ TEST(RunShader, RunsAreOneTilesFragmentsRowByRow) {
   EXPECT_GT(multiRow, 10);
   EXPECT_LE(longest, kTile * kTile);
   EXPECT_GT(longest, kTile);
-  EXPECT_EQ(uint64_t(fragments), rast.stats().fragmentsPassed);
+  // Every pixel a fragment passed at is shaded exactly once (its color is the
+  // shader's); the triangles overlap, so fewer fragments are shaded than pass.
+  int written = 0;
+  for (size_t p = 0; p < timesShaded.size(); ++p) {
+    EXPECT_LE(timesShaded[p], 1) << "pixel " << p;
+    written += fb.color(0)[p] == glm::vec4(1.0f);
+  }
+  EXPECT_EQ(fragments, written);
+  EXPECT_LT(uint64_t(fragments), rast.stats().fragmentsPassed);
 }
 
 // A batch holds kMaxTileSize fragments: with 512-pixel tiles a full row
