@@ -279,9 +279,6 @@ void setupAllChunks(WorkerPool& pool, std::span<DrawWork> draws, const TileGrid&
   });
 }
 
-// Stages 5 and 6 for one tile: it walks draws, chunks and bins in submission
-// order. Tiles are disjoint, so workers never touch the same pixel; only the
-// tile that holds the debug pixel writes to debugLog.
 // Visible-only shading's record of a tile (stage5_coverage.h): the triangles
 // tested so far, and per pixel the one whose fragment passed last.
 class TileVisibility {
@@ -290,8 +287,8 @@ class TileVisibility {
 
   // Out of line: inlined, it slowed the tile loop of every other pass
   // (the box field's depth pass by 3 %).
-  [[gnu::noinline]] void test(const DrawWork& work, const Chunk& chunk, const PackedTriangle& packed, const SetupTriangle& t,
-            Framebuffer& fb, RasterStats& stats) {
+  [[gnu::noinline]] void test(const DrawWork& work, const Chunk& chunk, const PackedTriangle& packed,
+                              const SetupTriangle& t, Framebuffer& fb, RasterStats& stats) {
     if (winners_.empty()) winners_.assign(size_t(width_) * size_t(rect_.y1 - rect_.y0), kNone);
     const VisibilityRecord record{winners_.data(), int32_t(triangles_.size())};
     rasterizeTriangle(work.exec, t, nullptr, rect_, fb, stats, &record);
@@ -343,6 +340,9 @@ class TileVisibility {
   std::vector<Recorded> triangles_;
 };
 
+// Stages 5 and 6 for one tile: it walks draws, chunks and bins in submission
+// order. Tiles are disjoint, so workers never touch the same pixel; only the
+// tile that holds the debug pixel writes to debugLog.
 void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid, Framebuffer& fb,
                 const RasterConfig& config, uint64_t batch, RasterStats& stats, std::vector<std::string>& debugLog) {
   const int tx = tile % grid.tilesX, ty = tile / grid.tilesX;
