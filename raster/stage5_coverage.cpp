@@ -330,6 +330,12 @@ uint32_t visibilitySpan(const DrawExecution& draw, const SetupTriangle& t, int f
 using VisibilitySpanFn = uint32_t (*)(const DrawExecution&, const SetupTriangle&, int, int, int, float*, int32_t*,
                                       int32_t);
 
+// A fragment's color replaces what is stored: no blending, every channel
+// written.
+bool overwritesColor(const RenderState& state) {
+  return !state.blend.enabled && state.colorMask.r && state.colorMask.g && state.colorMask.b && state.colorMask.a;
+}
+
 // Shaded fragments with early tests (every technique's camera pass, and the
 // mirrors' stencil-masked passes): processFragment's tests, varyings, shader
 // and color write, as sweeps over a batch of fragments. The tests run row by
@@ -378,8 +384,7 @@ void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const float* 
   const DrawCall& call = *draw.call;
   const RenderState& state = call.state;
   const int targets = fb.colorTargetCount();
-  const bool plainWrite = !state.blend.enabled && state.colorMask.r && state.colorMask.g && state.colorMask.b &&
-                          state.colorMask.a;
+  const bool plainWrite = overwritesColor(state);
   // The edge values in doubles, so that the sweep vectorises (there is no
   // vector conversion from int64 below AVX-512): the integers stepX * x,
   // stepY * y, offset and their sums are below 2^51 (conventions.h), so
@@ -559,8 +564,9 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
       : depthOn ? spanLoopFor<VisibilityLoop>(call.state.depth.func, call.state.depth.writeMask)
                 : VisibilityLoop<CompareFunc::Always, false>::fn;
   const EarlyDepthSpanFn earlyDepth =
-      depthOn ? spanLoopFor<EarlyDepthLoop>(call.state.depth.func, call.state.depth.writeMask)
-              : EarlyDepthLoop<CompareFunc::Always, false>::fn;
+      !shadedEarly ? nullptr
+      : depthOn    ? spanLoopFor<EarlyDepthLoop>(call.state.depth.func, call.state.depth.writeMask)
+                   : EarlyDepthLoop<CompareFunc::Always, false>::fn;
   ShadedBatch batch;
   auto span = [&](int y, int first, int last) {
     stats.fragmentsCovered += uint64_t(last - first + 1);
@@ -609,9 +615,7 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
 bool shadesVisibleOnly(const DrawCall& call, const Framebuffer& fb) {
   const RenderState& state = call.state;
   const bool shaded = (call.fragmentShader || call.runShader) && fb.colorTargetCount() > 0;
-  const bool overwrites =
-      !state.blend.enabled && state.colorMask.r && state.colorMask.g && state.colorMask.b && state.colorMask.a;
-  return shaded && overwrites && !call.shaderMayDiscard && !(state.stencil.enabled && fb.hasStencil());
+  return shaded && overwritesColor(state) && !call.shaderMayDiscard && !(state.stencil.enabled && fb.hasStencil());
 }
 
 void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings, const int32_t* x,
