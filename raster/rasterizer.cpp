@@ -358,8 +358,11 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
   // The traced tile and the reference path shade every fragment as it
   // passes, so that the trace shows each triangle's color.
   TileVisibility visibility(rect);
+  TileDepthBounds depthBounds;
   for (size_t d = 0; d < draws.size(); ++d) {
     const DrawWork& w = draws[d];
+    // Depth is written only where the depth test is on (GL 4.5 §17.3.6).
+    if (w.call.state.depth.testEnabled && w.call.state.depth.writeMask) depthBounds.forget();
     const bool visibleOnly = !traced && !config.referencePath && shadesVisibleOnly(w.call, fb);
     // A draw that may write color in another way comes after the colors of
     // the triangles recorded before it.
@@ -386,7 +389,7 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
         if (config.referencePath) {
           rasterizeTriangleReference(w.exec, t, varyings, rect, fb, stats);
         } else {
-          rasterizeTriangle(w.exec, t, varyings, rect, fb, stats);
+          rasterizeTriangle(w.exec, t, varyings, rect, fb, stats, nullptr, &depthBounds);
         }
         if (traced) traceTriangle(t, d, px, py, before, snapshot(fb, px, py), debugLog);
       }

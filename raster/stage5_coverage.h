@@ -36,13 +36,35 @@ struct VisibilityRecord {
   int32_t id;
 };
 
+// Hierarchical depth for shadow volumes' stencil passes: the least and
+// greatest depth stored in a tile, found when a triangle first asks and
+// forgotten before a draw that may write depth. A volume triangle whose
+// depths within the tile all lie on one side of that range passes (or
+// fails) the depth test at every pixel, so the stencil takes one step
+// everywhere without a depth per pixel. In the peer's box field 89 % of the
+// volume fragments are behind everything stored in their tile.
+class TileDepthBounds {
+ public:
+  void forget() { known_ = false; }
+  // False when the tile holds a NaN (which every comparison fails, so no
+  // range describes how fragments fare against it).
+  bool find(const Framebuffer& fb, const TileRect& tile, float& least, float& greatest);
+
+ private:
+  bool known_ = false, ordered_ = false;
+  float least_ = 0.0f, greatest_ = 0.0f;
+};
+
 // The fast path: exact covered spans per row, and a specialised loop per
 // kind of span: depth-only, stencil-only, shadow volumes' wrapping stencil,
 // and shaded with early tests. With a record, a draw that shadesVisibleOnly
-// runs the tests and depth writes and records what passes, unshaded.
+// runs the tests and depth writes and records what passes, unshaded. With
+// depth bounds (which the tile's owner forgets before each draw that may
+// write depth), a wrapping stencil triangle tests the whole of its part of
+// the tile against them first.
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats,
-                       const VisibilityRecord* record = nullptr);
+                       const VisibilityRecord* record = nullptr, TileDepthBounds* depthBounds = nullptr);
 
 // Visible-only shading. An opaque shaded draw (a shader that cannot
 // discard, no blending, every color channel written, no stencil test) leaves

@@ -18,6 +18,7 @@ add_executable(test_raster
   test_stencil.cpp
   test_stencil_op_value.cpp
   test_visible_only.cpp
+  test_volume_stencil.cpp
   test_worker_pool.cpp
 )
 target_include_directories(test_raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
