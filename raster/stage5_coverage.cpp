@@ -1,11 +1,10 @@
 #include "raster/stage5_coverage.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstring>
-#include <optional>
 
 #include "raster/simd_dispatch.h"
+#include "raster/stage5_spans.h"
+#include "raster/stage5_wrapping_stencil.h"
 #include "raster/stage6_fragment.h"
 
 namespace sl::raster {
@@ -16,30 +15,6 @@ struct Fragment {
   int x, y;
   int64_t edge[3];  // unbiased edge function values (barycentric numerators)
 };
-
-// The depth plane at a row, then at a pixel of that row (clamped). Every
-// loop below evaluates exactly these two, so they agree bit for bit, and
-// none depends on where a tile starts.
-// (The helpers the span loops call are always_inline: GCC does not inline a
-// function built for the baseline into an SL_SIMD_CLONES clone by itself,
-// and their calls cost the shadow volumes' pass a fifth of its time.)
-[[gnu::always_inline]] inline double rowDepth(const SetupTriangle& t, int y) {
-  return t.depthAtV0 + t.dDepthDy * ((y + double(kPixelCenterOffset)) - t.y0);
-}
-
-[[gnu::always_inline]] inline float clampDepth(const DrawExecution& draw, double planeDepth) {
-  // Depth clamp clamps to the depth range (GL 4.5 §13.7); without it the
-  // range is (-inf, inf), which changes no value, NaN included. The depth
-  // buffer is DEPTH_COMPONENT32F as ARB_depth_buffer_float defines it (values
-  // in [0, 1], unlike NV_depth_buffer_float's unclamped range), so the offset
-  // depth is clamped to [0, 1] before the test and the write.
-  const float depth = std::clamp(float(planeDepth), draw.depthClampMin, draw.depthClampMax);
-  return std::clamp(depth, 0.0f, 1.0f);
-}
-
-[[gnu::always_inline]] inline float depthInRow(const DrawExecution& draw, const SetupTriangle& t, double row, int x) {
-  return clampDepth(draw, row + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
-}
 
 float fragmentDepth(const DrawExecution& draw, const SetupTriangle& t, int x, int y) {
   return depthInRow(draw, t, rowDepth(t, y), x);
@@ -169,150 +144,6 @@ void rasterizeTriangleReference(const DrawExecution& draw, const SetupTriangle& 
 
 
 namespace {
-
-// ceil(a / b) and floor(a / b) for b > 0.
-[[gnu::always_inline]] inline int64_t ceilDiv(int64_t a, int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
-[[gnu::always_inline]] inline int64_t floorDivPositive(int64_t a, int64_t b) {
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-
-// Biased edge function i at pixel (x, y): the centre is inside edge i when
-// it is >= 0.
-[[gnu::always_inline]] inline int64_t biasedEdge(const SetupTriangle& t, int i, int x, int y) {
-  return t.stepX[i] * x + t.stepY[i] * y + t.offset[i] - t.bias[i];
-}
-
-// Rows are classified in bands of this many (hierarchical rejection): an
-// edge function is affine, so over a rectangle of pixel centres its extremes
-// are at the corners. A band outside one edge is skipped whole; an edge that
-// is non-negative at all four corners holds for every pixel of the band and
-// is not evaluated in its rows.
-constexpr int kBandRows = 8;
-// Bit i set: edge i may exclude pixels of the band [xa, xa + width] x
-// [ya, ya + height], whose corner (xa, ya) has the biased edge values
-// corner[i]. Returns false when one edge excludes them all.
-[[gnu::always_inline]] inline bool classifyBand(const SetupTriangle& t, const int64_t* corner, int width, int height,
-                                                unsigned& partialEdges) {
-  partialEdges = 0;
-  for (int i = 0; i < 3; ++i) {
-    // The other corners from the steps: the same integers.
-    const int64_t c00 = corner[i], across = t.stepX[i] * width, down = t.stepY[i] * height;
-    const int64_t c10 = c00 + across, c01 = c00 + down, c11 = c10 + down;
-    if (std::max({c00, c10, c01, c11}) < 0) return false;
-    if (std::min({c00, c10, c01, c11}) < 0) partialEdges |= 1u << i;
-  }
-  return true;
-}
-
-// The covered pixels of a row within [xa, xb], exactly, testing only the
-// edges in partialEdges, from rowStart[i], biased edge i at (xa, row): each
-// edge function is affine in x, so "E_i(x) - bias_i >= 0" is a half-line of
-// x found by one integer division, and the span is the intersection of the
-// half-lines.
-[[gnu::always_inline]] inline bool coveredSpan(const SetupTriangle& t, int xa, int xb, const int64_t* rowStart,
-                                               unsigned partialEdges, int& first, int& last) {
-  int64_t lo = xa, hi = xb;
-  for (int i = 0; i < 3; ++i) {
-    if (!(partialEdges & (1u << i))) continue;
-    const int64_t base = rowStart[i];
-    const int64_t step = t.stepX[i];
-    if (step == 0) {
-      if (base < 0) return false;
-    } else if (step > 0) {
-      lo = std::max(lo, xa + ceilDiv(-base, step));
-    } else {
-      hi = std::min(hi, xa + floorDivPositive(base, -step));
-    }
-  }
-  first = int(lo);
-  last = int(hi);
-  return lo <= hi;
-}
-
-// floor(a / d) and a's remainder a - floor(a / d) * d in [0, d), for d > 0.
-[[gnu::always_inline]] inline void floorDivMod(int64_t a, int64_t d, int64_t& quotient, int64_t& remainder) {
-  quotient = a / d;
-  remainder = a % d;
-  const bool below = remainder < 0;  // truncation rounded a negative a up
-  quotient -= below;
-  remainder += below ? d : 0;
-}
-
-// Walking the rows of a triangle without a division per row. Edge i holds
-// at the x of a row where E(x) = E(xa) + stepX * (x - xa) >= 0 (biased).
-// With d = |stepX| and q = floor(E(xa) / d), that is x >= xa - q when
-// stepX > 0 (ceil(-E / d) = -floor(E / d)), and x <= xa + q when stepX < 0:
-// coveredSpan's bounds. Down a column E grows by stepY = Q * d + R, with
-// 0 <= R < d, so q grows by Q and its remainder r by R, and by one more
-// when r reaches d: exact integers, one division per edge for the whole
-// triangle and one at each band's first row instead of one per row. The
-// shadow volumes' slivers have tens of rows of a few columns in a tile.
-struct EdgeWalk {
-  int64_t divisor = 0, rowQuotient = 0, rowRemainder = 0;  // d, Q, R
-};
-
-// Calls span(y, first, last) for each row of [ya, yb] in which the triangle
-// covers the pixel centres [first, last] of [xa, xb]: bands of rows
-// classified by their corners, then each row's span exactly.
-template <class Span>
-[[gnu::always_inline]] inline void forEachSpan(const SetupTriangle& t, int xa, int xb, int ya, int yb, Span&& span) {
-  // A small triangle is one band: classifying it would cost more than the
-  // divisions it could save, so all three edges are tested in its rows.
-  const bool small = yb - ya < kBandRows && xb - xa < kBandRows;
-  // Walked from three rows on: below that, the walk's own divisions would
-  // be as many as those it saves.
-  const bool walk = yb - ya >= 2;
-  EdgeWalk edges[3];
-  if (walk) {
-    for (int i = 0; i < 3; ++i) {
-      if (t.stepX[i] == 0) continue;
-      edges[i].divisor = t.stepX[i] > 0 ? t.stepX[i] : -t.stepX[i];
-      floorDivMod(t.stepY[i], edges[i].divisor, edges[i].rowQuotient, edges[i].rowRemainder);
-    }
-  }
-  for (int bandY = ya; bandY <= yb; bandY += kBandRows) {
-    const int bandEnd = std::min(yb, bandY + kBandRows - 1);
-    // Biased edge values at the start of each row, from the band's corner
-    // and stepped down the band (integer steps: exact).
-    int64_t rowStart[3];
-    for (int i = 0; i < 3; ++i) rowStart[i] = biasedEdge(t, i, xa, bandY);
-    unsigned partialEdges = 0b111;
-    if (!small && !classifyBand(t, rowStart, xb - xa, bandEnd - bandY, partialEdges)) continue;
-    if (!walk || !partialEdges) {
-      for (int y = bandY; y <= bandEnd; ++y) {
-        int first = xa, last = xb;
-        if (!partialEdges || coveredSpan(t, xa, xb, rowStart, partialEdges, first, last)) span(y, first, last);
-        for (int i = 0; i < 3; ++i) rowStart[i] += t.stepY[i];
-      }
-      continue;
-    }
-    int64_t quotient[3] = {}, remainder[3] = {};
-    for (int i = 0; i < 3; ++i)
-      if ((partialEdges & (1u << i)) && edges[i].divisor)
-        floorDivMod(rowStart[i], edges[i].divisor, quotient[i], remainder[i]);
-    for (int y = bandY; y <= bandEnd; ++y) {
-      int64_t lo = xa, hi = xb;
-      bool inside = true;
-      for (int i = 0; i < 3; ++i) {
-        if (!(partialEdges & (1u << i))) continue;
-        if (t.stepX[i] > 0) {
-          lo = std::max(lo, xa - quotient[i]);
-        } else if (t.stepX[i] < 0) {
-          hi = std::min(hi, xa + quotient[i]);
-        } else {
-          inside = inside && rowStart[i] >= 0;
-        }
-        quotient[i] += edges[i].rowQuotient;
-        remainder[i] += edges[i].rowRemainder;
-        const bool carry = remainder[i] >= edges[i].divisor;
-        quotient[i] += carry;
-        remainder[i] -= carry ? edges[i].divisor : 0;
-        rowStart[i] += t.stepY[i];
-      }
-      if (inside && lo <= hi) span(y, int(lo), int(hi));
-    }
-  }
-}
 
 // Depth-only fragments (no shader to run, no stencil): the shadow-map pass.
 // Branch-free, so the compiler vectorises it: a failed test stores back the
@@ -542,195 +373,7 @@ void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const float* 
   }
 }
 
-// The stencil step of an op that adds to the stored value modulo 256, or
-// nullopt for the other ops: KEEP adds 0, INCR_WRAP and DECR_WRAP add and
-// subtract the face's opValue (GL 4.5 Table 17.2).
-std::optional<uint8_t> wrappingStep(StencilOp op, const StencilFace& face) {
-  switch (op) {
-    case StencilOp::Keep: return uint8_t(0);
-    case StencilOp::IncrWrap: return face.opValue;
-    case StencilOp::DecrWrap: return uint8_t(-int(face.opValue));
-    default: return std::nullopt;
-  }
-}
-
-// How all the fragments of a triangle within [xa, xb] x [ya, yb] fare in the
-// depth test against stored depths in [least, greatest], when that is the
-// same for all. The computed depth is monotonic in x along a row and in y
-// down a column (each rounded operation of rowDepth and depthInRow is), in
-// the same direction in every row, so over the rectangle its extremes are
-// at the four corners: exactly the fragments' values there. The plane's
-// terms must be finite for that: an infinite slope times a zero offset
-// would be NaN inside.
-enum class DepthOutcome { Mixed, AllPass, AllFail };
-
-template <CompareFunc Func>
-DepthOutcome depthOutcome(const DrawExecution& draw, const SetupTriangle& t, int xa, int xb, int ya, int yb,
-                          float least, float greatest) {
-  if constexpr (Func == CompareFunc::Never) return DepthOutcome::AllFail;
-  if constexpr (Func == CompareFunc::Always) return DepthOutcome::AllPass;
-  const double rows[2] = {rowDepth(t, ya), rowDepth(t, yb)};
-  const double columns[2] = {t.dDepthDx * ((xa + double(kPixelCenterOffset)) - t.x0),
-                             t.dDepthDx * ((xb + double(kPixelCenterOffset)) - t.x0)};
-  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-  bool finite = true;
-  for (const double row : rows) {
-    for (const double column : columns) {
-      const double plane = row + column;  // depthInRow's sum, as it computes it
-      finite = finite && std::isfinite(row) && std::isfinite(column) && std::isfinite(plane);
-      const float depth = clampDepth(draw, plane);
-      lo = std::min(lo, depth);
-      hi = std::max(hi, depth);
-    }
-  }
-  if (!finite) return DepthOutcome::Mixed;
-  bool allPass = false, allFail = false;
-  switch (Func) {
-    case CompareFunc::Less: allPass = hi < least, allFail = lo >= greatest; break;
-    case CompareFunc::LessEqual: allPass = hi <= least, allFail = lo > greatest; break;
-    case CompareFunc::Greater: allPass = lo > greatest, allFail = hi <= least; break;
-    case CompareFunc::GreaterEqual: allPass = lo >= greatest, allFail = hi < least; break;
-    case CompareFunc::Equal: allFail = hi < least || lo > greatest; break;
-    case CompareFunc::NotEqual: allPass = hi < least || lo > greatest; break;
-    default: break;
-  }
-  return allPass ? DepthOutcome::AllPass : allFail ? DepthOutcome::AllFail : DepthOutcome::Mixed;
-}
-
-// One step of the stencil at the columns [first, last] of a row, at most
-// kStencilWindow of them, as one vector of kStencilWindow bytes within the
-// tile (which ends at column tileX1 and is this worker's, so the bytes
-// around the span are read and stored back unchanged): no loop, whose exit
-// after a varying few columns the branch predictor keeps missing. The
-// shadow volumes' spans are 4.4 columns on average; this took their
-// all-failing spans from 1.6 ns a fragment to ... Returns how many values
-// changed.
-constexpr int kStencilWindow = 16;
-[[gnu::always_inline]] inline uint64_t stepStencilWindow(uint8_t* stencilRow, int first, int last, int tileX1,
-                                                         uint8_t step, uint8_t writeMask) {
-  using Bytes = uint8_t __attribute__((vector_size(kStencilWindow)));
-  using Lanes = int8_t __attribute__((vector_size(kStencilWindow)));
-  const int start = std::min(first, tileX1 - kStencilWindow);
-  const Lanes lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
-  const Lanes inSpan = (lane >= int8_t(first - start)) & (lane <= int8_t(last - start));
-  Bytes stored;
-  std::memcpy(&stored, stencilRow + start, sizeof stored);
-  const Bytes updated = (stored & uint8_t(~writeMask)) | ((stored + step) & writeMask);
-  const Bytes result = stored ^ ((updated ^ stored) & reinterpret_cast<Bytes>(inSpan));
-  std::memcpy(stencilRow + start, &result, sizeof result);
-  // Each changed byte is eight set bits of the mask.
-  const Lanes changed = result != stored;
-  uint64_t halves[2];
-  std::memcpy(halves, &changed, sizeof halves);
-  return uint64_t(__builtin_popcountll(halves[0]) + __builtin_popcountll(halves[1])) / 8;
-}
-
-// Shadow volumes' stencil passes: the stencil test ALWAYS passes, and both
-// depth outcomes wrap the count by a constant (z-pass and z-fail, each face).
-// stencilSpan's result, exactly as applyStencilOp computes it, for a whole
-// triangle in a tile: the volumes are thin slivers (the peer's box field has
-// 60 M spans a frame of 4.4 columns on average), so the counters stay in
-// registers across rows. With depth bounds (no depth writes), a triangle
-// whose fragments all pass or all fail takes one step everywhere, without a
-// depth per pixel; a step of zero (z-fail's KEEP on a pass) is not even
-// stored. (Only zero: a step with no bit under the write mask can still
-// carry into one, 0x8F + 1 under 0xF0.)
-
-// A triangle whose fragments in the tile all pass (or all fail) the depth
-// test: one step everywhere.
-SL_SIMD_CLONES
-[[gnu::noinline]] void stepStencilTriangle(const SetupTriangle& t, const TileRect& tile, int xa, int xb, int ya,
-                                           int yb, uint8_t step, uint8_t writeMask, Framebuffer& fb,
-                                           uint64_t& covered, uint64_t& writes) {
-  const uint8_t kept = uint8_t(~writeMask);
-  uint64_t coveredHere = 0, writesHere = 0;
-  const bool changes = step != 0;
-  forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
-    coveredHere += uint64_t(last - first + 1);
-    if (!changes) return;
-    uint8_t* stencilRow = fb.stencil().data() + fb.pixelIndex(0, y);
-    if (last - first < kStencilWindow && tile.x1 - tile.x0 >= kStencilWindow) {
-      writesHere += stepStencilWindow(stencilRow, first, last, tile.x1, step, writeMask);
-      return;
-    }
-    for (int x = first; x <= last; ++x) {
-      const uint8_t stored = stencilRow[x];
-      const uint8_t updated = uint8_t((stored & kept) | (uint8_t(stored + step) & writeMask));
-      writesHere += updated != stored;
-      stencilRow[x] = updated;
-    }
-  });
-  covered = coveredHere;
-  writes = writesHere;
-}
-
-template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES
-void wrappingStencilTriangle(const DrawExecution& draw, const SetupTriangle& t, const TileRect& tile,
-                             TileDepthBounds* depthBounds, uint8_t passStep, uint8_t failStep, uint8_t writeMask,
-                             Framebuffer& fb, RasterStats& stats) {
-  const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
-  const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
-  float least = 0.0f, greatest = 0.0f;
-  if (!WriteDepth && depthBounds && depthBounds->find(fb, tile, least, greatest)) {
-    const DepthOutcome outcome = depthOutcome<Func>(draw, t, xa, xb, ya, yb, least, greatest);
-    if (outcome != DepthOutcome::Mixed) {
-      const bool passes = outcome == DepthOutcome::AllPass;
-      uint64_t covered = 0, writes = 0;
-      stepStencilTriangle(t, tile, xa, xb, ya, yb, passes ? passStep : failStep, writeMask, fb, covered, writes);
-      stats.fragmentsCovered += covered;
-      stats.fragmentsPassed += passes ? covered : 0;
-      stats.stencilWrites += writes;
-      return;
-    }
-  }
-  const uint8_t kept = uint8_t(~writeMask);
-  uint64_t covered = 0, passed = 0, writes = 0;
-  forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
-    covered += uint64_t(last - first + 1);
-    const size_t rowStart = fb.pixelIndex(0, y);
-    uint8_t* stencilRow = fb.stencil().data() + rowStart;
-    float* depthRow = fb.depth().data() + rowStart;
-    const double row = rowDepth(t, y);
-    for (int x = first; x <= last; ++x) {
-      const float depth = depthInRow(draw, t, row, x);
-      const float storedDepth = depthRow[x];
-      const bool pass = compare<float>(Func, depth, storedDepth);
-      const uint8_t stored = stencilRow[x];
-      const uint8_t stepped = uint8_t(stored + (pass ? passStep : failStep));
-      const uint8_t updated = uint8_t((stored & kept) | (stepped & writeMask));
-      writes += updated != stored;
-      stencilRow[x] = updated;
-      if constexpr (WriteDepth) depthRow[x] = pass ? depth : storedDepth;
-      passed += pass;
-    }
-  });
-  stats.fragmentsCovered += covered;
-  stats.fragmentsPassed += passed;
-  stats.stencilWrites += writes;
-}
-
-using WrappingStencilTriangleFn = void (*)(const DrawExecution&, const SetupTriangle&, const TileRect&,
-                                           TileDepthBounds*, uint8_t, uint8_t, uint8_t, Framebuffer&, RasterStats&);
 using DepthOnlySpanFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, float*, RasterStats&);
-
-// The span loop of a depth function and depth write mask, each a
-// compile-time constant of its loop.
-template <template <CompareFunc, bool> class Loop>
-auto spanLoopFor(CompareFunc func, bool writeDepth) {
-  auto pick = [writeDepth]<CompareFunc Func>() { return writeDepth ? Loop<Func, true>::fn : Loop<Func, false>::fn; };
-  switch (func) {
-    case CompareFunc::Never: return pick.template operator()<CompareFunc::Never>();
-    case CompareFunc::Less: return pick.template operator()<CompareFunc::Less>();
-    case CompareFunc::Equal: return pick.template operator()<CompareFunc::Equal>();
-    case CompareFunc::LessEqual: return pick.template operator()<CompareFunc::LessEqual>();
-    case CompareFunc::Greater: return pick.template operator()<CompareFunc::Greater>();
-    case CompareFunc::NotEqual: return pick.template operator()<CompareFunc::NotEqual>();
-    case CompareFunc::GreaterEqual: return pick.template operator()<CompareFunc::GreaterEqual>();
-    case CompareFunc::Always: break;
-  }
-  return pick.template operator()<CompareFunc::Always>();
-}
 
 template <CompareFunc Func, bool WriteDepth>
 struct DepthOnlyLoop {
@@ -744,11 +387,6 @@ template <CompareFunc Func, bool WriteDepth>
 struct VisibilityLoop {
   static constexpr VisibilitySpanFn fn = visibilitySpan<Func, WriteDepth>;
 };
-template <CompareFunc Func, bool WriteDepth>
-struct WrappingStencilLoop {
-  static constexpr WrappingStencilTriangleFn fn = wrappingStencilTriangle<Func, WriteDepth>;
-};
-
 }  // namespace
 
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
@@ -766,17 +404,8 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
       !runsShader && !stencilOn && depthOn ? spanLoopFor<DepthOnlyLoop>(call.state.depth.func, call.state.depth.writeMask)
                                             : nullptr;
   // A shader-less stencil pass whose face always passes the stencil test
-  // and wraps by constant steps (shadow volumes) takes the branch-free loop.
-  if (!runsShader && stencilOn && depthOn) {
-    const StencilFace& face = t.frontFacing ? call.state.stencil.front : call.state.stencil.back;
-    const std::optional<uint8_t> onPass = wrappingStep(face.depthPass, face), onFail = wrappingStep(face.depthFail, face);
-    if (face.func == CompareFunc::Always && onPass && onFail) {
-      const WrappingStencilTriangleFn wrapping =
-          spanLoopFor<WrappingStencilLoop>(call.state.depth.func, call.state.depth.writeMask);
-      wrapping(draw, t, tile, depthBounds, *onPass, *onFail, face.writeMask, fb, stats);
-      return;
-    }
-  }
+  // and wraps by constant steps (shadow volumes) takes its own loop.
+  if (!runsShader && stencilOn && depthOn && rasterizeWrappingStencil(draw, t, tile, depthBounds, fb, stats)) return;
   const bool shadedEarly = runsShader && !call.shaderMayDiscard && fb.colorTargetCount() > 0 && !record;
   const VisibilitySpanFn visibility =
       !record ? nullptr
@@ -811,29 +440,6 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   };
   forEachSpan(t, xa, xb, ya, yb, span);
   if (shadedEarly) shadeBatch(draw, t, triangleVaryings, batch, fb);
-}
-
-bool TileDepthBounds::find(const Framebuffer& fb, const TileRect& tile, float& least, float& greatest) {
-  if (!known_) {
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    bool ordered = true;
-    for (int y = tile.y0; y < tile.y1; ++y) {
-      const float* depthRow = fb.depth().data() + fb.pixelIndex(0, y);
-      for (int x = tile.x0; x < tile.x1; ++x) {
-        const float depth = depthRow[x];
-        ordered = ordered && depth == depth;
-        lo = std::min(lo, depth);
-        hi = std::max(hi, depth);
-      }
-    }
-    known_ = true;
-    ordered_ = ordered;
-    least_ = lo;
-    greatest_ = hi;
-  }
-  least = least_;
-  greatest = greatest_;
-  return ordered_;
 }
 
 bool shadesVisibleOnly(const DrawCall& call, const Framebuffer& fb) {

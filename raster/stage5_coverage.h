@@ -43,6 +43,7 @@ struct VisibilityRecord {
 // fails) the depth test at every pixel, so the stencil takes one step
 // everywhere without a depth per pixel. In the peer's box field 89 % of the
 // volume fragments are behind everything stored in their tile.
+// (Implemented beside the pass that uses it, stage5_wrapping_stencil.cpp.)
 class TileDepthBounds {
  public:
   void forget() { known_ = false; }

@@ -78,18 +78,9 @@ struct Result {
   RasterStats stats;
 };
 
-// Depth and stencil, no color: a stencil pass's framebuffer.
-Framebuffer depthStencil(int width, int height) {
-  FramebufferDesc desc;
-  desc.width = width;
-  desc.height = height;
-  desc.colorTargets = 0;
-  return Framebuffer(desc);
-}
-
 Result render(const RasterConfig& config) {
   Rasterizer rast(config);
-  Framebuffer fb = depthStencil(kW, kH);
+  Framebuffer fb = makeFramebuffer(kW, kH, 0);
   clearAll(rast, fb, glm::vec4(0.0f), 1.0f, 0x80);
   std::mt19937 rng(7);
   auto occluders = [&] { return randomTriangles(rng, 40, {1.0f, 0.5f, 0.5f, 0.0f, 1.0f, 0}); };
@@ -140,7 +131,7 @@ TEST_P(VolumeStencil, GivesTheReferencePathsBytesAndCounts) {
 constexpr int kSlopesW = 256, kSlopesH = 128;
 Result renderExactSlopes(const RasterConfig& config) {
   Rasterizer rast(config);
-  Framebuffer fb = depthStencil(kSlopesW, kSlopesH);
+  Framebuffer fb = makeFramebuffer(kSlopesW, kSlopesH, 0);
   clearAll(rast, fb, glm::vec4(0.0f), 1.0f, 0);
   std::vector<FixedPoint> vertices;
   std::vector<uint32_t> indices;

@@ -1,0 +1,202 @@
+// Stage 5's shared pieces, for its span loops (stage5_coverage.cpp) and the
+// shadow volumes' stencil pass (stage5_wrapping_stencil.cpp): the depth
+// plane at a row and a pixel, and the covered spans of a triangle's rows
+// within a tile.
+//
+// Every helper is always_inline: GCC does not inline a function built for
+// the baseline into an SL_SIMD_CLONES clone by itself, and the calls cost
+// the shadow volumes' pass a fifth of its time.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+
+#include "raster/stage5_coverage.h"
+#include "raster/stage6_fragment.h"
+
+namespace sl::raster {
+
+// The depth plane at a row, then at a pixel of that row (clamped). Every
+// span loop of stage 5 evaluates exactly these two, so they agree bit for
+// bit, and none depends on where a tile starts.
+[[gnu::always_inline]] inline double rowDepth(const SetupTriangle& t, int y) {
+  return t.depthAtV0 + t.dDepthDy * ((y + double(kPixelCenterOffset)) - t.y0);
+}
+
+[[gnu::always_inline]] inline float clampDepth(const DrawExecution& draw, double planeDepth) {
+  // Depth clamp clamps to the depth range (GL 4.5 §13.7); without it the
+  // range is (-inf, inf), which changes no value, NaN included. The depth
+  // buffer is DEPTH_COMPONENT32F as ARB_depth_buffer_float defines it (values
+  // in [0, 1], unlike NV_depth_buffer_float's unclamped range), so the offset
+  // depth is clamped to [0, 1] before the test and the write.
+  const float depth = std::clamp(float(planeDepth), draw.depthClampMin, draw.depthClampMax);
+  return std::clamp(depth, 0.0f, 1.0f);
+}
+
+[[gnu::always_inline]] inline float depthInRow(const DrawExecution& draw, const SetupTriangle& t, double row, int x) {
+  return clampDepth(draw, row + t.dDepthDx * ((x + double(kPixelCenterOffset)) - t.x0));
+}
+
+// ceil(a / b) and floor(a / b) for b > 0.
+[[gnu::always_inline]] inline int64_t ceilDiv(int64_t a, int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
+[[gnu::always_inline]] inline int64_t floorDivPositive(int64_t a, int64_t b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+// Biased edge function i at pixel (x, y): the centre is inside edge i when
+// it is >= 0.
+[[gnu::always_inline]] inline int64_t biasedEdge(const SetupTriangle& t, int i, int x, int y) {
+  return t.stepX[i] * x + t.stepY[i] * y + t.offset[i] - t.bias[i];
+}
+
+// Rows are classified in bands of this many (hierarchical rejection): an
+// edge function is affine, so over a rectangle of pixel centres its extremes
+// are at the corners. A band outside one edge is skipped whole; an edge that
+// is non-negative at all four corners holds for every pixel of the band and
+// is not evaluated in its rows.
+constexpr int kBandRows = 8;
+// Bit i set: edge i may exclude pixels of the band [xa, xa + width] x
+// [ya, ya + height], whose corner (xa, ya) has the biased edge values
+// corner[i]. Returns false when one edge excludes them all.
+[[gnu::always_inline]] inline bool classifyBand(const SetupTriangle& t, const int64_t* corner, int width, int height,
+                                                unsigned& partialEdges) {
+  partialEdges = 0;
+  for (int i = 0; i < 3; ++i) {
+    // The other corners from the steps: the same integers.
+    const int64_t c00 = corner[i], across = t.stepX[i] * width, down = t.stepY[i] * height;
+    const int64_t c10 = c00 + across, c01 = c00 + down, c11 = c10 + down;
+    if (std::max({c00, c10, c01, c11}) < 0) return false;
+    if (std::min({c00, c10, c01, c11}) < 0) partialEdges |= 1u << i;
+  }
+  return true;
+}
+
+// The covered pixels of a row within [xa, xb], exactly, testing only the
+// edges in partialEdges, from rowStart[i], biased edge i at (xa, row): each
+// edge function is affine in x, so "E_i(x) - bias_i >= 0" is a half-line of
+// x found by one integer division, and the span is the intersection of the
+// half-lines.
+[[gnu::always_inline]] inline bool coveredSpan(const SetupTriangle& t, int xa, int xb, const int64_t* rowStart,
+                                               unsigned partialEdges, int& first, int& last) {
+  int64_t lo = xa, hi = xb;
+  for (int i = 0; i < 3; ++i) {
+    if (!(partialEdges & (1u << i))) continue;
+    const int64_t base = rowStart[i];
+    const int64_t step = t.stepX[i];
+    if (step == 0) {
+      if (base < 0) return false;
+    } else if (step > 0) {
+      lo = std::max(lo, xa + ceilDiv(-base, step));
+    } else {
+      hi = std::min(hi, xa + floorDivPositive(base, -step));
+    }
+  }
+  first = int(lo);
+  last = int(hi);
+  return lo <= hi;
+}
+
+// floor(a / d) and a's remainder a - floor(a / d) * d in [0, d), for d > 0.
+[[gnu::always_inline]] inline void floorDivMod(int64_t a, int64_t d, int64_t& quotient, int64_t& remainder) {
+  quotient = a / d;
+  remainder = a % d;
+  const bool below = remainder < 0;  // truncation rounded a negative a up
+  quotient -= below;
+  remainder += below ? d : 0;
+}
+
+// Walking the rows of a triangle without a division per row. Edge i holds
+// at the x of a row where E(x) = E(xa) + stepX * (x - xa) >= 0 (biased).
+// With d = |stepX| and q = floor(E(xa) / d), that is x >= xa - q when
+// stepX > 0 (ceil(-E / d) = -floor(E / d)), and x <= xa + q when stepX < 0:
+// coveredSpan's bounds. Down a column E grows by stepY = Q * d + R, with
+// 0 <= R < d, so q grows by Q and its remainder r by R, and by one more
+// when r reaches d: exact integers, one division per edge for the whole
+// triangle and one at each band's first row instead of one per row. The
+// shadow volumes' slivers have tens of rows of a few columns in a tile.
+struct EdgeWalk {
+  int64_t divisor = 0, rowQuotient = 0, rowRemainder = 0;  // d, Q, R
+};
+
+// Calls span(y, first, last) for each row of [ya, yb] in which the triangle
+// covers the pixel centres [first, last] of [xa, xb]: bands of rows
+// classified by their corners, then each row's span exactly.
+template <class Span>
+[[gnu::always_inline]] inline void forEachSpan(const SetupTriangle& t, int xa, int xb, int ya, int yb, Span&& span) {
+  // A small triangle is one band: classifying it would cost more than the
+  // divisions it could save, so all three edges are tested in its rows.
+  const bool small = yb - ya < kBandRows && xb - xa < kBandRows;
+  // Walked from three rows on: below that, the walk's own divisions would
+  // be as many as those it saves.
+  const bool walk = yb - ya >= 2;
+  EdgeWalk edges[3];
+  if (walk) {
+    for (int i = 0; i < 3; ++i) {
+      if (t.stepX[i] == 0) continue;
+      edges[i].divisor = t.stepX[i] > 0 ? t.stepX[i] : -t.stepX[i];
+      floorDivMod(t.stepY[i], edges[i].divisor, edges[i].rowQuotient, edges[i].rowRemainder);
+    }
+  }
+  for (int bandY = ya; bandY <= yb; bandY += kBandRows) {
+    const int bandEnd = std::min(yb, bandY + kBandRows - 1);
+    // Biased edge values at the start of each row, from the band's corner
+    // and stepped down the band (integer steps: exact).
+    int64_t rowStart[3];
+    for (int i = 0; i < 3; ++i) rowStart[i] = biasedEdge(t, i, xa, bandY);
+    unsigned partialEdges = 0b111;
+    if (!small && !classifyBand(t, rowStart, xb - xa, bandEnd - bandY, partialEdges)) continue;
+    if (!walk || !partialEdges) {
+      for (int y = bandY; y <= bandEnd; ++y) {
+        int first = xa, last = xb;
+        if (!partialEdges || coveredSpan(t, xa, xb, rowStart, partialEdges, first, last)) span(y, first, last);
+        for (int i = 0; i < 3; ++i) rowStart[i] += t.stepY[i];
+      }
+      continue;
+    }
+    int64_t quotient[3] = {}, remainder[3] = {};
+    for (int i = 0; i < 3; ++i)
+      if ((partialEdges & (1u << i)) && edges[i].divisor)
+        floorDivMod(rowStart[i], edges[i].divisor, quotient[i], remainder[i]);
+    for (int y = bandY; y <= bandEnd; ++y) {
+      int64_t lo = xa, hi = xb;
+      bool inside = true;
+      for (int i = 0; i < 3; ++i) {
+        if (!(partialEdges & (1u << i))) continue;
+        if (t.stepX[i] > 0) {
+          lo = std::max(lo, xa - quotient[i]);
+        } else if (t.stepX[i] < 0) {
+          hi = std::min(hi, xa + quotient[i]);
+        } else {
+          inside = inside && rowStart[i] >= 0;
+        }
+        quotient[i] += edges[i].rowQuotient;
+        remainder[i] += edges[i].rowRemainder;
+        const bool carry = remainder[i] >= edges[i].divisor;
+        quotient[i] += carry;
+        remainder[i] -= carry ? edges[i].divisor : 0;
+        rowStart[i] += t.stepY[i];
+      }
+      if (inside && lo <= hi) span(y, int(lo), int(hi));
+    }
+  }
+}
+
+// The span loop of a depth function and depth write mask, each a
+// compile-time constant of its loop.
+template <template <CompareFunc, bool> class Loop>
+inline auto spanLoopFor(CompareFunc func, bool writeDepth) {
+  auto pick = [writeDepth]<CompareFunc Func>() { return writeDepth ? Loop<Func, true>::fn : Loop<Func, false>::fn; };
+  switch (func) {
+    case CompareFunc::Never: return pick.template operator()<CompareFunc::Never>();
+    case CompareFunc::Less: return pick.template operator()<CompareFunc::Less>();
+    case CompareFunc::Equal: return pick.template operator()<CompareFunc::Equal>();
+    case CompareFunc::LessEqual: return pick.template operator()<CompareFunc::LessEqual>();
+    case CompareFunc::Greater: return pick.template operator()<CompareFunc::Greater>();
+    case CompareFunc::NotEqual: return pick.template operator()<CompareFunc::NotEqual>();
+    case CompareFunc::GreaterEqual: return pick.template operator()<CompareFunc::GreaterEqual>();
+    case CompareFunc::Always: break;
+  }
+  return pick.template operator()<CompareFunc::Always>();
+}
+
+}  // namespace sl::raster
