@@ -38,6 +38,8 @@ constexpr uint32_t kPrefetchAhead = 4;
 struct Chunk {
   uint32_t firstTriangle = 0, triangleCount = 0;
   std::vector<PackedTriangle> triangles;
+  // The varyings of the clipped polygons' vertices; the other triangles'
+  // vertices keep theirs in DrawWork::vertices.
   std::vector<float> varyings;
   ChunkBins bins;
   RasterStats stats;
@@ -74,8 +76,8 @@ void countSetup(SetupResult result, RasterStats& stats) {
 // Stages 2 and 3 for the triangles of one chunk, then stage 4 for the chunk.
 void setupChunk(const DrawWork& work, const TileGrid& grid, bool binByBounds, Chunk& chunk) {
   const ClipContext& clip = work.exec.setup.clip;
+  const size_t varyingCount = size_t(work.call.varyingCount);
   chunk.triangles.reserve(chunk.triangleCount);
-  chunk.varyings.reserve(size_t(chunk.triangleCount) * 3 * size_t(work.call.varyingCount));
   ClippedPolygon polygon;
   for (uint32_t prim = chunk.firstTriangle; prim < chunk.firstTriangle + chunk.triangleCount; ++prim) {
     ++chunk.stats.trianglesSubmitted;
@@ -88,7 +90,8 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, bool binByBounds, Ch
     const VertexOut& a = work.vertices[i0];
     const VertexOut& b = work.vertices[i1];
     const VertexOut& c = work.vertices[i2];
-    const ClipResult clipped = clipTriangle(clip, a, b, c, work.outcodes[i0], work.outcodes[i1], work.outcodes[i2], polygon);
+    const ClipResult clipped =
+        clipTriangle(clip, a, b, c, work.outcodes[i0], work.outcodes[i1], work.outcodes[i2], polygon);
     if (clipped == ClipResult::Outside) {
       ++chunk.stats.trianglesClippedAway;
       continue;
@@ -99,28 +102,32 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, bool binByBounds, Ch
         ++chunk.stats.trianglesDegenerate;
         continue;
       }
-      countSetup(setupTriangle(work.exec.setup, work.snapped[i0], work.snapped[i1], work.snapped[i2], prim,
-                               chunk.triangles, chunk.varyings),
+      countSetup(setupTriangle(work.exec.setup, work.snapped[i0], work.snapped[i1], work.snapped[i2], {i0, i1, i2},
+                               prim, chunk.triangles),
                  chunk.stats);
       continue;
     }
-    const VertexOut* corners[kMaxPolygonVertices] = {&a, &b, &c};
-    int count = 3;
-    if (clipped == ClipResult::Clipped) {
-      count = polygon.count;
-      for (int i = 0; i < count; ++i) corners[i] = &polygon.vertices[size_t(i)];
-    }
+    const int count = polygon.count;
     WindowVertex window[kMaxPolygonVertices];
     bool finite = true;
-    for (int i = 0; i < count; ++i) finite &= toWindow(clip, *corners[i], window[i]);
+    for (int i = 0; i < count; ++i) finite &= toWindow(clip, polygon.vertices[size_t(i)], window[i]);
     if (!finite) {
       ++chunk.stats.trianglesDegenerate;
       continue;
     }
+    // The polygon's vertices exist only here: the chunk keeps their varyings.
+    SnappedVertex snapped[kMaxPolygonVertices];
+    uint32_t source[kMaxPolygonVertices];
+    for (int i = 0; i < count; ++i) {
+      snapped[i] = snapToFixedPoint(window[i]);
+      source[i] = kClippedVertex | uint32_t(chunk.varyings.size());
+      const float* varyings = polygon.vertices[size_t(i)].varyings.data();
+      chunk.varyings.insert(chunk.varyings.end(), varyings, varyings + varyingCount);
+    }
     // A clipped polygon is convex: draw it as a fan, which keeps its facing.
     for (int i = 1; i + 1 < count; ++i) {
-      countSetup(setupTriangle(work.exec.setup, window[0], window[i], window[i + 1], prim, chunk.triangles,
-                               chunk.varyings),
+      countSetup(setupTriangle(work.exec.setup, snapped[0], snapped[i], snapped[i + 1],
+                               {source[0], source[i], source[i + 1]}, prim, chunk.triangles),
                  chunk.stats);
     }
   }
@@ -200,6 +207,10 @@ void Rasterizer::draw(Framebuffer& target, DrawCall call) {
     throw std::invalid_argument("varying count " + std::to_string(call.varyingCount) + " outside [0, 16]");
   }
   if (!call.vertexShader) throw std::invalid_argument("draw call without a vertex shader");
+  // Vertex indices share 32 bits with kClippedVertex (stage3_setup.h).
+  if (call.vertexCount >= kClippedVertex) {
+    throw std::invalid_argument("vertex count " + std::to_string(call.vertexCount) + " above 2^31 - 1");
+  }
   if (call.runShader && call.fragmentShader) throw std::invalid_argument("draw call with two fragment shaders");
   if (call.runShader && call.shaderMayDiscard) throw std::invalid_argument("a run shader cannot discard");
   impl_->target = &target;
@@ -279,6 +290,17 @@ void setupAllChunks(WorkerPool& pool, std::span<DrawWork> draws, const TileGrid&
   });
 }
 
+// Where the triangle's vertices keep their varyings (kClippedVertex).
+TriangleVaryings varyingsOf(const DrawWork& work, const Chunk& chunk, const SetupTriangle& t) {
+  TriangleVaryings varyings;
+  for (int i = 0; i < 3; ++i) {
+    const uint32_t source = t.varyingSource[i];
+    varyings.vertex[i] = source & kClippedVertex ? chunk.varyings.data() + (source & ~kClippedVertex)
+                                                 : work.vertices[source].varyings.data();
+  }
+  return varyings;
+}
+
 // Visible-only shading's record of a tile (stage5_coverage.h): the triangles
 // tested so far, and per pixel the one whose fragment passed last.
 class TileVisibility {
@@ -291,7 +313,7 @@ class TileVisibility {
                               const SetupTriangle& t, Framebuffer& fb, RasterStats& stats) {
     if (winners_.empty()) winners_.assign(size_t(width_) * size_t(rect_.y1 - rect_.y0), kNone);
     const VisibilityRecord record{winners_.data(), int32_t(triangles_.size())};
-    rasterizeTriangle(work.exec, t, nullptr, rect_, fb, stats, &record);
+    rasterizeTriangle(work.exec, t, {}, rect_, fb, stats, &record);
     triangles_.push_back({&work, &chunk, &packed});
   }
 
@@ -320,9 +342,14 @@ class TileVisibility {
       if (count == 0) continue;
       const Recorded& r = triangles_[i];
       const SetupTriangle t = unpack(*r.packed);
-      shadeVisible(r.work->exec, t, r.chunk->varyings.data() + t.varyingOffset, x.data() + start[i],
-                   y.data() + start[i], count, fb);
+      const TriangleVaryings varyings = varyingsOf(*r.work, *r.chunk, t);
+      if (r.work->call.runShader) {
+        runs_.add(r.work->exec, t, varyings, x.data() + start[i], y.data() + start[i], count, fb);
+      } else {
+        shadeVisible(r.work->exec, t, varyings, x.data() + start[i], y.data() + start[i], count, fb);
+      }
     }
+    runs_.flush(fb);
     triangles_.clear();
     std::fill(winners_.begin(), winners_.end(), kNone);
   }
@@ -338,6 +365,7 @@ class TileVisibility {
   int width_;
   std::vector<int32_t> winners_;  // the tile's pixels row by row; kNone where no fragment passed
   std::vector<Recorded> triangles_;
+  VisibleRuns runs_;
 };
 
 // Stages 5 and 6 for one tile: it walks draws, chunks and bins in submission
@@ -384,7 +412,7 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
           visibility.test(w, chunk, packed, t, fb, stats);
           continue;
         }
-        const float* varyings = chunk.varyings.data() + t.varyingOffset;
+        const TriangleVaryings varyings = varyingsOf(w, chunk, t);
         const PixelSnapshot before = traced ? snapshot(fb, px, py) : PixelSnapshot{};
         if (config.referencePath) {
           rasterizeTriangleReference(w.exec, t, varyings, rect, fb, stats);

@@ -62,18 +62,20 @@ struct FragmentOut {
 // function of its input; runs on several threads.
 using FragmentShader = std::function<bool(const FragmentIn& in, FragmentOut& out)>;
 
-// A run of fragments of one triangle in one tile, each one's FragmentIn,
-// for a shader that shades many at once. Structure of arrays, so that the
-// shader's loops over the run vectorise: varying k of fragment i is
-// varying(k)[i]. Fragments come row by row, columns increasing; a run holds
+// A run of fragments of one draw in one tile, each one's FragmentIn, for a
+// shader that shades many at once. Structure of arrays, so that the shader's
+// loops over the run vectorise: varying k of fragment i is varying(k)[i].
+// The fragments are distinct pixels, of one triangle or of several (visible-
+// only shading gathers the few pixels each of many small triangles won into
+// one run); each triangle's come row by row, columns increasing. A run holds
 // at most kMaxTileSize of them.
 struct FragmentRun {
   int count = 0;
   const int* x = nullptr;        // count columns
   const int* y = nullptr;        // count rows
   const float* depth = nullptr;  // count window depths
-  bool frontFacing = true;
-  uint32_t primitiveId = 0;
+  const bool* frontFacing = nullptr;      // count facings
+  const uint32_t* primitiveId = nullptr;  // count primitive indices
   const float* varyings = nullptr;
   int stride = 0;  // floats from one varying's row to the next's
   const float* varying(int k) const { return varyings + size_t(k) * size_t(stride); }

@@ -147,7 +147,6 @@ bool toWindow(const ClipContext& ctx, const VertexOut& v, WindowVertex& out) {
                                                                : 0.5 * (f - n) * zNdc + 0.5 * (n + f);
   out.depth = float(zWindow);
   out.invW = float(invW);
-  out.varyings = v.varyings.data();
   return std::isfinite(out.x) && std::isfinite(out.y) && std::isfinite(zWindow) && std::isfinite(invW);
 }
 

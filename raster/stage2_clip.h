@@ -62,7 +62,6 @@ struct WindowVertex {
   double x = 0, y = 0;   // image coordinates in pixels, y down
   float depth = 0;       // window depth z_w in the depth range
   float invW = 1;        // 1 / w_clip, for perspective-correct interpolation
-  const float* varyings = nullptr;
 };
 
 // Returns false when the division is not finite (a NaN or infinite input).

@@ -98,23 +98,17 @@ SetupTriangle unpack(const PackedTriangle& p) {
   t.x0 = double(p.x[0]) / S;
   t.y0 = double(p.y[0]) / S;
   for (int i = 0; i < 3; ++i) t.invW[i] = p.invW[i];
-  t.varyingOffset = p.varyingOffset;
+  for (int i = 0; i < 3; ++i) t.varyingSource[i] = p.varyingSource[i];
   t.primitiveId = p.primitiveId;
   t.frontFacing = p.frontFacing;
   return t;
 }
 
-SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const WindowVertex& b,
-                          const WindowVertex& c, uint32_t primitiveId,
-                          std::vector<PackedTriangle>& triangles, std::vector<float>& varyings) {
-  return setupTriangle(ctx, snapToFixedPoint(a), snapToFixedPoint(b), snapToFixedPoint(c), primitiveId, triangles,
-                       varyings);
-}
-
 SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const SnappedVertex& b,
-                          const SnappedVertex& c, uint32_t primitiveId,
-                          std::vector<PackedTriangle>& triangles, std::vector<float>& varyings) {
+                          const SnappedVertex& c, const std::array<uint32_t, 3>& varyingSources, uint32_t primitiveId,
+                          std::vector<PackedTriangle>& triangles) {
   SnappedVertex v[3] = {a, b, c};
+  uint32_t source[3] = {varyingSources[0], varyingSources[1], varyingSources[2]};
 
   // Facing: GL's area (equation 14.8) is computed with y up; with y down the
   // sign flips, so a counter-clockwise triangle on screen has negative area2.
@@ -135,6 +129,7 @@ SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const
   // the same setup, bit for bit, whatever its first vertex or winding.
   if (area2 < 0) {
     std::swap(v[1], v[2]);
+    std::swap(source[1], source[2]);
     area2 = -area2;
   }
   auto lexLess = [](const SnappedVertex& p, const SnappedVertex& q) {
@@ -142,16 +137,27 @@ SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const
   };
   const int first = lexLess(v[1], v[0]) ? (lexLess(v[2], v[1]) ? 2 : 1) : (lexLess(v[2], v[0]) ? 2 : 0);
   std::rotate(v, v + first, v + 3);
+  std::rotate(source, source + first, source + 3);
 
   // Bounding box of covered pixel centres, within the viewport.
-  PackedTriangle t;
-  coveredPixelRange(std::min({v[0].x, v[1].x, v[2].x}), std::max({v[0].x, v[1].x, v[2].x}), t.minX, t.maxX);
-  coveredPixelRange(std::min({v[0].y, v[1].y, v[2].y}), std::max({v[0].y, v[1].y, v[2].y}), t.minY, t.maxY);
-  t.minX = std::max(t.minX, ctx.boundsMinX);
-  t.minY = std::max(t.minY, ctx.boundsMinY);
-  t.maxX = std::min(t.maxX, ctx.boundsMaxX);
-  t.maxY = std::min(t.maxY, ctx.boundsMaxY);
-  if (t.minX > t.maxX || t.minY > t.maxY) return SetupResult::Empty;
+  int32_t minX = 0, maxX = 0, minY = 0, maxY = 0;
+  coveredPixelRange(std::min({v[0].x, v[1].x, v[2].x}), std::max({v[0].x, v[1].x, v[2].x}), minX, maxX);
+  coveredPixelRange(std::min({v[0].y, v[1].y, v[2].y}), std::max({v[0].y, v[1].y, v[2].y}), minY, maxY);
+  minX = std::max(minX, ctx.boundsMinX);
+  minY = std::max(minY, ctx.boundsMinY);
+  maxX = std::min(maxX, ctx.boundsMaxX);
+  maxY = std::min(maxY, ctx.boundsMaxY);
+  if (minX > maxX || minY > maxY) return SetupResult::Empty;
+
+  // The triangle is written where it is kept, field by field: built on the
+  // stack and copied, its fields' small stores were read back in 16-byte
+  // pieces, which store forwarding cannot serve (5 % of the spheres' camera
+  // pass).
+  PackedTriangle& t = triangles.emplace_back();
+  t.minX = int16_t(minX);
+  t.minY = int16_t(minY);
+  t.maxX = int16_t(maxX);
+  t.maxY = int16_t(maxY);
   for (int i = 0; i < 3; ++i) {
     t.x[i] = int32_t(v[i].x);
     t.y[i] = int32_t(v[i].y);
@@ -187,17 +193,16 @@ SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const
   // overflows, inf - inf) would write NaN depths: such a triangle is
   // degenerate for the depth stage and draws nothing (found by fuzz_raster).
   if (!std::isfinite(t.dDepthDx) || !std::isfinite(t.dDepthDy) || std::isnan(t.depthAtV0)) {
+    triangles.pop_back();
     return SetupResult::Degenerate;
   }
 
-  for (int i = 0; i < 3; ++i) t.invW[i] = v[i].window->invW;
-  t.varyingOffset = uint32_t(varyings.size());
   for (int i = 0; i < 3; ++i) {
-    varyings.insert(varyings.end(), v[i].window->varyings, v[i].window->varyings + ctx.varyingCount);
+    t.invW[i] = v[i].window->invW;
+    t.varyingSource[i] = source[i];
   }
   t.primitiveId = primitiveId;
   t.frontFacing = frontFacing;
-  triangles.push_back(t);
   return SetupResult::Emitted;
 }
 

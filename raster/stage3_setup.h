@@ -9,12 +9,20 @@
 // are positive inside, the rule is a bias of one on the other edges.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "raster/stage2_clip.h"
 
 namespace sl::raster {
+
+// Where a vertex's varyings are, so that setup need not copy them for each
+// triangle (a million small triangles copied 120 MB a frame this way): the
+// index of one of the draw's vertices, shared by the triangles around it, or,
+// with kClippedVertex set, the float offset of a clipped polygon's vertex in
+// the store of its chunk, which stage 2 makes.
+constexpr uint32_t kClippedVertex = 0x80000000u;
 
 struct SetupTriangle {
   // Edge function i at pixel (x, y), evaluated at the pixel centre in
@@ -32,7 +40,7 @@ struct SetupTriangle {
   // + dDepthDy * (cy - y0) at pixel centre (cx, cy); polygon offset included.
   double depthAtV0, dDepthDx, dDepthDy, x0, y0;
   float invW[3];
-  uint32_t varyingOffset;  // into the chunk's varyings: 3 * varyingCount floats
+  uint32_t varyingSource[3];  // each vertex's varyings (VaryingSource)
   uint32_t primitiveId;
   bool frontFacing;
 };
@@ -42,17 +50,22 @@ struct SetupTriangle {
 // SetupTriangle's size. A scene of a million small triangles writes and
 // reads every one once, so this size is the pass's memory traffic.
 struct PackedTriangle {
+  // Not zeroed: setup writes every field in place (value-initialisation
+  // would clear the whole triangle first, 3 % of the spheres' depth pass).
+  PackedTriangle() {}  // not `= default`, which value-initialisation zeroes
   // Snapped vertices (1/kSubpixelScale pixels), oriented so that the edge
   // functions are positive inside and rotated so that vertex 0 has the
   // smallest (y, x).
   int32_t x[3], y[3];
-  int32_t minX, minY, maxX, maxY;  // as SetupTriangle
+  int16_t minX, minY, maxX, maxY;  // as SetupTriangle (kMaxFramebufferSide fits)
   double depthAtV0, dDepthDx, dDepthDy;
   float invW[3];
-  uint32_t varyingOffset;
+  uint32_t varyingSource[3];
   uint32_t primitiveId;
   bool frontFacing;
 };
+
+static_assert(kMaxFramebufferSide <= 32768);
 
 // SetupTriangle's edge functions and biases, rebuilt from the vertices.
 struct EdgeFunctions {
@@ -87,16 +100,13 @@ struct SnappedVertex {
 };
 SnappedVertex snapToFixedPoint(const WindowVertex& w);
 
-// Sets up one triangle. When it is emitted, appends it to `triangles` and its
-// vertices' varyings to `varyings`.
-SetupResult setupTriangle(const SetupContext& ctx, const WindowVertex& a, const WindowVertex& b,
-                          const WindowVertex& c, uint32_t primitiveId,
-                          std::vector<PackedTriangle>& triangles, std::vector<float>& varyings);
-// The same from vertices already snapped (a vertex shared by several
+// Sets up one triangle from its snapped vertices (a vertex shared by several
 // unclipped triangles is transformed and snapped once, in stage 1's order).
+// When it is emitted, appends it to `triangles`.
+// `varyingSources` says where each vertex's varyings are (kClippedVertex).
 SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const SnappedVertex& b,
-                          const SnappedVertex& c, uint32_t primitiveId,
-                          std::vector<PackedTriangle>& triangles, std::vector<float>& varyings);
+                          const SnappedVertex& c, const std::array<uint32_t, 3>& varyingSources, uint32_t primitiveId,
+                          std::vector<PackedTriangle>& triangles);
 
 // The minimum resolvable difference r of a float32 depth buffer for a
 // primitive whose largest depth is maxDepth (GL 4.5 §14.6.5): 2^(e - 23)

@@ -40,9 +40,9 @@ void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles
     }
     const EdgeFunctions e = edgeFunctions(t);
     for (int ty = ty0; ty <= ty1; ++ty) {
-      const int y0 = std::max(t.minY, ty * size), y1 = std::min(t.maxY, ty * size + size - 1);
+      const int y0 = std::max(int(t.minY), ty * size), y1 = std::min(int(t.maxY), ty * size + size - 1);
       for (int tx = tx0; tx <= tx1; ++tx) {
-        const int x0 = std::max(t.minX, tx * size), x1 = std::min(t.maxX, tx * size + size - 1);
+        const int x0 = std::max(int(t.minX), tx * size), x1 = std::min(int(t.maxX), tx * size + size - 1);
         if (edgeExcludes(e, 0, x0, x1, y0, y1) || edgeExcludes(e, 1, x0, x1, y0, y1) ||
             edgeExcludes(e, 2, x0, x1, y0, y1))
           continue;

@@ -47,15 +47,15 @@ inline float weightedVarying(double b0, double b1, double b2, double norm, doubl
 }
 
 // ... and the n varyings they weight.
-void interpolateVaryings(const PerspectiveWeights& w, const float* vertexVaryings, int n, float* out) {
+void interpolateVaryings(const PerspectiveWeights& w, const TriangleVaryings& varyings, int n, float* out) {
   for (int k = 0; k < n; ++k) {
-    out[k] = weightedVarying(w.b[0], w.b[1], w.b[2], w.norm, vertexVaryings[k], vertexVaryings[n + k],
-                             vertexVaryings[2 * n + k]);
+    out[k] = weightedVarying(w.b[0], w.b[1], w.b[2], w.norm, varyings.vertex[0][k], varyings.vertex[1][k],
+                             varyings.vertex[2][k]);
   }
 }
 
 // One fragment through stage 6.
-void processFragment(const DrawExecution& draw, const SetupTriangle& t, const float* vertexVaryings,
+void processFragment(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
                      const Fragment& f, Framebuffer& fb, RasterStats& stats) {
   const DrawCall& call = *draw.call;
   const RenderState& state = call.state;
@@ -68,11 +68,11 @@ void processFragment(const DrawExecution& draw, const SetupTriangle& t, const fl
   auto runShader = [&]() -> bool {
     float varyings[kMaxVaryings];
     const double edge[3] = {double(f.edge[0]), double(f.edge[1]), double(f.edge[2])};
-    interpolateVaryings(perspectiveWeights(t, edge), vertexVaryings, call.varyingCount, varyings);
+    interpolateVaryings(perspectiveWeights(t, edge), triangleVaryings, call.varyingCount, varyings);
     shaded = true;
     if (call.runShader) {
       // A run of one: each varying's row holds one value (stride 1).
-      const FragmentRun run{1, &f.x, &f.y, &depth, t.frontFacing, t.primitiveId, varyings, 1};
+      const FragmentRun run{1, &f.x, &f.y, &depth, &t.frontFacing, &t.primitiveId, varyings, 1};
       FragmentRunOut runOut;
       for (int target = 0; target < fb.colorTargetCount(); ++target)
         runOut.color[size_t(target)] = &out.color[size_t(target)];
@@ -123,8 +123,9 @@ void processFragment(const DrawExecution& draw, const SetupTriangle& t, const fl
 
 }  // namespace
 
-void rasterizeTriangleReference(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
-                       const TileRect& tile, Framebuffer& fb, RasterStats& stats) {
+void rasterizeTriangleReference(const DrawExecution& draw, const SetupTriangle& t,
+                                const TriangleVaryings& triangleVaryings, const TileRect& tile, Framebuffer& fb,
+                                RasterStats& stats) {
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
   for (int y = ya; y <= yb; ++y) {
@@ -298,17 +299,15 @@ void testSpanIntoBatch(const DrawExecution& draw, const SetupTriangle& t, int fi
   batch.count += passed;
 }
 
-// Shades the batch's fragments and writes their colors; empties it.
+// The perspective weights of `count` fragments of triangle t at pixels
+// (x[k], y[k]), as structure of arrays, so that the varyings' sweeps read
+// each one contiguously.
+struct BatchWeights {
+  double b0[kMaxTileSize], b1[kMaxTileSize], b2[kMaxTileSize], norm[kMaxTileSize];
+};
+
 SL_SIMD_CLONES
-void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const float* vertexVaryings, ShadedBatch& batch,
-                Framebuffer& fb) {
-  const int count = batch.count;
-  batch.count = 0;
-  if (count == 0) return;
-  const DrawCall& call = *draw.call;
-  const RenderState& state = call.state;
-  const int targets = fb.colorTargetCount();
-  const bool plainWrite = overwritesColor(state);
+void batchWeights(const SetupTriangle& t, const int* x, const int* y, int count, BatchWeights& w) {
   // The edge values in doubles, so that the sweep vectorises (there is no
   // vector conversion from int64 below AVX-512): the integers stepX * x,
   // stepY * y, offset and their sums are below 2^51 (conventions.h), so
@@ -319,57 +318,91 @@ void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const float* 
     stepY[i] = double(t.stepY[i]);
     offset[i] = double(t.offset[i]);
   }
-  const int n = call.varyingCount;
-  // The weights as structure of arrays, so that the varyings' sweep below
-  // reads each one contiguously.
-  double b0[ShadedBatch::kCapacity], b1[ShadedBatch::kCapacity], b2[ShadedBatch::kCapacity],
-      norm[ShadedBatch::kCapacity];
   for (int k = 0; k < count; ++k) {
     double edge[3];
-    for (int i = 0; i < 3; ++i) edge[i] = stepX[i] * double(batch.x[k]) + (stepY[i] * double(batch.y[k]) + offset[i]);
-    const PerspectiveWeights w = perspectiveWeights(t, edge);
-    b0[k] = w.b[0];
-    b1[k] = w.b[1];
-    b2[k] = w.b[2];
-    norm[k] = w.norm;
+    for (int i = 0; i < 3; ++i) edge[i] = stepX[i] * double(x[k]) + (stepY[i] * double(y[k]) + offset[i]);
+    const PerspectiveWeights pw = perspectiveWeights(t, edge);
+    w.b0[k] = pw.b[0];
+    w.b1[k] = pw.b[1];
+    w.b2[k] = pw.b[2];
+    w.norm[k] = pw.norm;
   }
-  auto write = [&](int target, int k, const glm::vec4& color) {
-    glm::vec4& dst = fb.color(target)[fb.pixelIndex(batch.x[k], batch.y[k])];
-    dst = plainWrite ? color : applyColorMask(state.colorMask, blend(state.blend, color, dst), dst);
-  };
+}
+
+// The n varyings of the `count` weighted fragments as rows, one varying at a
+// time: varying j of fragment k to rows[j * stride + k].
+SL_SIMD_CLONES
+void interpolateRows(const BatchWeights& w, const TriangleVaryings& triangleVaryings, int n, int count, float* rows,
+                     int stride) {
+  for (int j = 0; j < n; ++j) {
+    const double v0 = triangleVaryings.vertex[0][j], v1 = triangleVaryings.vertex[1][j],
+                 v2 = triangleVaryings.vertex[2][j];
+    float* row = rows + size_t(j) * size_t(stride);
+    for (int k = 0; k < count; ++k) row[k] = weightedVarying(w.b0[k], w.b1[k], w.b2[k], w.norm[k], v0, v1, v2);
+  }
+}
+
+// Runs a draw's run shader on a run and writes the colors it returns.
+// Zeroed first, as FragmentOut is, so that a target the shader leaves alone
+// gets the same bytes either way.
+void shadeRun(const DrawCall& call, const FragmentRun& run, Framebuffer& fb) {
+  const RenderState& state = call.state;
+  const int targets = fb.colorTargetCount();
+  const bool plainWrite = overwritesColor(state);
+  glm::vec4 colors[kMaxColorTargets][kMaxTileSize];
+  FragmentRunOut out;
+  for (int target = 0; target < targets; ++target) {
+    std::fill_n(colors[target], run.count, glm::vec4(0.0f));
+    out.color[size_t(target)] = colors[target];
+  }
+  call.runShader(run, out);
+  for (int target = 0; target < targets; ++target) {
+    for (int k = 0; k < run.count; ++k) {
+      glm::vec4& dst = fb.color(target)[fb.pixelIndex(run.x[k], run.y[k])];
+      const glm::vec4& color = colors[target][k];
+      dst = plainWrite ? color : applyColorMask(state.colorMask, blend(state.blend, color, dst), dst);
+    }
+  }
+}
+
+// Shades the batch's fragments and writes their colors; empties it.
+SL_SIMD_CLONES
+void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
+                ShadedBatch& batch, Framebuffer& fb) {
+  const int count = batch.count;
+  batch.count = 0;
+  if (count == 0) return;
+  const DrawCall& call = *draw.call;
+  const int n = call.varyingCount;
+  BatchWeights w;
+  batchWeights(t, batch.x, batch.y, count, w);
   float varyings[ShadedBatch::kCapacity * kMaxVaryings];
   if (call.runShader) {
-    // Varying j of fragment k at varyings[j * count + k], one varying at a
-    // time.
-    for (int j = 0; j < n; ++j) {
-      const double v0 = vertexVaryings[j], v1 = vertexVaryings[n + j], v2 = vertexVaryings[2 * n + j];
-      float* row = varyings + size_t(j) * size_t(count);
-      for (int k = 0; k < count; ++k) row[k] = weightedVarying(b0[k], b1[k], b2[k], norm[k], v0, v1, v2);
-    }
-    const FragmentRun run{count, batch.x, batch.y, batch.depth, t.frontFacing, t.primitiveId, varyings, count};
-    // Zeroed, as FragmentOut is, so that a target the shader leaves alone
-    // gets the same bytes either way.
-    glm::vec4 colors[kMaxColorTargets][ShadedBatch::kCapacity];
-    FragmentRunOut out;
-    for (int target = 0; target < targets; ++target) {
-      std::fill_n(colors[target], count, glm::vec4(0.0f));
-      out.color[size_t(target)] = colors[target];
-    }
-    call.runShader(run, out);
-    for (int target = 0; target < targets; ++target)
-      for (int k = 0; k < count; ++k) write(target, k, colors[target][k]);
+    interpolateRows(w, triangleVaryings, n, count, varyings, count);
+    bool frontFacing[ShadedBatch::kCapacity];
+    uint32_t primitiveId[ShadedBatch::kCapacity];
+    std::fill_n(frontFacing, count, t.frontFacing);
+    std::fill_n(primitiveId, count, t.primitiveId);
+    shadeRun(call, {count, batch.x, batch.y, batch.depth, frontFacing, primitiveId, varyings, count}, fb);
     return;
   }
   for (int k = 0; k < count; ++k) {
-    const PerspectiveWeights w{{b0[k], b1[k], b2[k]}, norm[k]};
-    interpolateVaryings(w, vertexVaryings, n, varyings + size_t(k) * size_t(n));
+    const PerspectiveWeights pw{{w.b0[k], w.b1[k], w.b2[k]}, w.norm[k]};
+    interpolateVaryings(pw, triangleVaryings, n, varyings + size_t(k) * size_t(n));
   }
+  const RenderState& state = call.state;
+  const int targets = fb.colorTargetCount();
+  const bool plainWrite = overwritesColor(state);
   for (int k = 0; k < count; ++k) {
     const FragmentIn in{batch.x[k], batch.y[k], batch.depth[k], t.frontFacing, t.primitiveId,
                         varyings + size_t(k) * size_t(n)};
     FragmentOut out;
     call.fragmentShader(in, out);  // cannot discard: shaderMayDiscard is false
-    for (int target = 0; target < targets; ++target) write(target, k, out.color[size_t(target)]);
+    for (int target = 0; target < targets; ++target) {
+      glm::vec4& dst = fb.color(target)[fb.pixelIndex(batch.x[k], batch.y[k])];
+      const glm::vec4& color = out.color[size_t(target)];
+      dst = plainWrite ? color : applyColorMask(state.colorMask, blend(state.blend, color, dst), dst);
+    }
   }
 }
 
@@ -389,7 +422,7 @@ struct VisibilityLoop {
 };
 }  // namespace
 
-void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
+void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats, const VisibilityRecord* record,
                        TileDepthBounds* depthBounds) {
   const DrawCall& call = *draw.call;
@@ -448,8 +481,8 @@ bool shadesVisibleOnly(const DrawCall& call, const Framebuffer& fb) {
   return shaded && overwritesColor(state) && !call.shaderMayDiscard && !(state.stencil.enabled && fb.hasStencil());
 }
 
-void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings, const int32_t* x,
-                  const int32_t* y, int count, Framebuffer& fb) {
+void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
+                  const int32_t* x, const int32_t* y, int count, Framebuffer& fb) {
   ShadedBatch batch;
   for (int start = 0; start < count; start += ShadedBatch::kCapacity) {
     batch.count = std::min(ShadedBatch::kCapacity, count - start);
@@ -460,6 +493,38 @@ void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const float
     }
     shadeBatch(draw, t, triangleVaryings, batch, fb);
   }
+}
+
+void VisibleRuns::add(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
+                      const int32_t* x, const int32_t* y, int count, Framebuffer& fb) {
+  if (call_ != draw.call) {
+    flush(fb);
+    call_ = draw.call;
+  }
+  for (int start = 0; start < count;) {
+    if (count_ == kCapacity) flush(fb);
+    const int added = std::min(kCapacity - count_, count - start);
+    int32_t* xs = x_ + count_;
+    int32_t* ys = y_ + count_;
+    for (int k = 0; k < added; ++k) {
+      xs[k] = x[start + k];
+      ys[k] = y[start + k];
+      depth_[count_ + k] = fragmentDepth(draw, t, xs[k], ys[k]);
+    }
+    std::fill_n(frontFacing_ + count_, added, t.frontFacing);
+    std::fill_n(primitiveId_ + count_, added, t.primitiveId);
+    BatchWeights w;
+    batchWeights(t, xs, ys, added, w);
+    interpolateRows(w, triangleVaryings, call_->varyingCount, added, varyings_ + count_, kCapacity);
+    count_ += added;
+    start += added;
+  }
+}
+
+void VisibleRuns::flush(Framebuffer& fb) {
+  if (count_ == 0) return;
+  shadeRun(*call_, {count_, x_, y_, depth_, frontFacing_, primitiveId_, varyings_, kCapacity}, fb);
+  count_ = 0;
 }
 
 }  // namespace sl::raster

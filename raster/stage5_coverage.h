@@ -28,6 +28,13 @@ struct DrawExecution {
   float depthClampMax = std::numeric_limits<float>::infinity();
 };
 
+// The varyings of a triangle's three vertices, varyingCount floats each,
+// where the draw's vertices or its chunk's clipped polygons keep them
+// (stage3_setup.h, kClippedVertex).
+struct TriangleVaryings {
+  const float* vertex[3] = {nullptr, nullptr, nullptr};
+};
+
 // Visible-only shading's first pass for one triangle (below): where a
 // fragment passes, `id` goes to its pixel of tileWinners, the tile's pixels
 // row by row.
@@ -63,7 +70,7 @@ class TileDepthBounds {
 // depth bounds (which the tile's owner forgets before each draw that may
 // write depth), a wrapping stencil triangle tests the whole of its part of
 // the tile against them first.
-void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
+void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats,
                        const VisibilityRecord* record = nullptr, TileDepthBounds* depthBounds = nullptr);
 
@@ -81,14 +88,42 @@ bool shadesVisibleOnly(const DrawCall& call, const Framebuffer& fb);
 
 // The second pass for one triangle: shades its fragments at the `count`
 // pixels (x[k], y[k]) it won and writes their colors.
-void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings, const int32_t* x,
-                  const int32_t* y, int count, Framebuffer& fb);
+void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
+                  const int32_t* x, const int32_t* y, int count, Framebuffer& fb);
+
+// The second pass for draws with a run shader: the pixels that triangles of
+// one draw won, gathered across triangles into runs, so that a million
+// triangles of a pixel or two each call the shader a few thousand times
+// rather than a million. Each fragment is interpolated with its own
+// triangle, as shadeVisible does it; the pixels of a tile's second pass are
+// distinct, so shading them together gives each the bytes it gets alone
+// (RunShader's contract).
+class VisibleRuns {
+ public:
+  // Adds the `count` pixels (x[k], y[k]) that triangle t of `draw` won;
+  // shades the run when it is full, and first the run of another draw.
+  void add(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
+           const int32_t* x, const int32_t* y, int count, Framebuffer& fb);
+  // Shades the fragments gathered so far.
+  void flush(Framebuffer& fb);
+
+ private:
+  static constexpr int kCapacity = kMaxTileSize;
+  const DrawCall* call_ = nullptr;
+  int count_ = 0;
+  int32_t x_[kCapacity], y_[kCapacity];
+  float depth_[kCapacity];
+  bool frontFacing_[kCapacity];
+  uint32_t primitiveId_[kCapacity];
+  float varyings_[kMaxVaryings * kCapacity];  // varying j of fragment k at j * kCapacity + k
+};
 
 // The reference path: every pixel of the bounds tested on its own, every
 // fragment through the general per-fragment code. Slower, obviously right;
 // RasterConfig::referencePath selects it, and a test checks that both give
 // the same bytes.
-void rasterizeTriangleReference(const DrawExecution& draw, const SetupTriangle& t, const float* triangleVaryings,
-                                const TileRect& tile, Framebuffer& fb, RasterStats& stats);
+void rasterizeTriangleReference(const DrawExecution& draw, const SetupTriangle& t,
+                                const TriangleVaryings& triangleVaryings, const TileRect& tile, Framebuffer& fb,
+                                RasterStats& stats);
 
 }  // namespace sl::raster

@@ -137,5 +137,17 @@ TEST(PerspectiveInterpolation, EqualWIsAffine) {
   expectPerspectiveCorrect(s, {0, 1, 2, 3}, 1000);
 }
 
+// A triangle's vertices name where their varyings are in 31 bits (the 32nd
+// marks a clipped polygon's vertex, stage3_setup.h): a draw of more vertices
+// is refused when it is submitted, not drawn with the wrong varyings.
+TEST(PerspectiveInterpolation, DrawRefusesVertexCountsPastTheVaryingIndex) {
+  Rasterizer rast;
+  Framebuffer fb = makeFramebuffer(8, 8, 1);
+  DrawCall call = makeDraw(RenderState{}, Geometry{{{-1, -1, 0, 1}, {3, -1, 0, 1}, {-1, 3, 0, 1}}, {}, {}, {}},
+                           constantColorShader(glm::vec4(1.0f)));
+  call.vertexCount = 0x80000000u;
+  EXPECT_THROW(rast.draw(fb, std::move(call)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sl::raster::test

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstring>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 #include "raster_test_util.h"
@@ -41,7 +42,7 @@ RunShader runShader() {
     for (int k = 0; k < run.count; ++k) {
       float v[kVaryings];
       for (int i = 0; i < kVaryings; ++i) v[i] = run.varying(i)[k];
-      out.color[0][k] = shade(v, run.x[k], run.y[k], run.depth[k], run.frontFacing, run.primitiveId);
+      out.color[0][k] = shade(v, run.x[k], run.y[k], run.depth[k], run.frontFacing[k], run.primitiveId[k]);
       out.color[1][k] = glm::vec4(v[4], float(run.x[k]), float(run.y[k]), 1.0f);
     }
   };
@@ -98,10 +99,11 @@ TEST(RunShader, GivesEachFragmentWhatTheFragmentShaderGives) {
   }
 }
 
-// Runs hold one triangle's fragments in one tile, row by row with columns
-// increasing, at most kMaxTileSize of them; a small triangle's rows make one
-// run. An opaque draw is shaded visible-only (stage5_coverage.h): each
-// pixel's last passing fragment once, and no fragment a later one covered.
+// Runs hold one tile's fragments, at most kMaxTileSize of them; an opaque
+// draw is shaded visible-only (stage5_coverage.h): each pixel's last passing
+// fragment once, and no fragment a later one covered, the pixels each
+// triangle won gathered across triangles into runs, each triangle's row by
+// row with columns increasing.
 TEST(RunShader, RunsAreOneTilesFragmentsRowByRow) {
   constexpr int kTile = 16;
   Rasterizer rast(RasterConfig{1, kTile});
@@ -110,7 +112,7 @@ TEST(RunShader, RunsAreOneTilesFragmentsRowByRow) {
   RenderState state;
   state.depth = {true, CompareFunc::Less, true, false};
   DrawCall call = makeDraw(state, randomTriangles(50, 9), nullptr, kVaryings);
-  int runs = 0, longest = 0, fragments = 0, multiRow = 0;
+  int runs = 0, longest = 0, fragments = 0, multiRow = 0, multiTriangle = 0;
   bool ordered = true;
   std::vector<int> timesShaded(size_t(kW) * kH, 0);
   call.runShader = [&](const FragmentRun& run, FragmentRunOut& out) {
@@ -119,20 +121,26 @@ TEST(RunShader, RunsAreOneTilesFragmentsRowByRow) {
     for (int k = 0; k < run.count; ++k) ++timesShaded[size_t(run.y[k]) * kW + size_t(run.x[k])];
     longest = std::max(longest, run.count);
     ordered = ordered && run.count >= 1 && run.stride >= run.count && out.color[1] == nullptr;
+    std::set<uint32_t> finished;  // triangles whose fragments came before another's in this run
     for (int k = 0; k < run.count; ++k) {
-      if (k > 0) {
+      if (k > 0 && run.primitiveId[k] == run.primitiveId[k - 1]) {
         ordered = ordered && (run.y[k] > run.y[k - 1] || (run.y[k] == run.y[k - 1] && run.x[k] > run.x[k - 1]));
+      } else if (k > 0) {
+        finished.insert(run.primitiveId[k - 1]);
+        ordered = ordered && finished.count(run.primitiveId[k]) == 0;
       }
       ordered = ordered && run.x[k] / kTile == run.x[0] / kTile && run.y[k] / kTile == run.y[0] / kTile;
       out.color[0][k] = glm::vec4(1.0f);
     }
     multiRow += run.y[run.count - 1] != run.y[0];
+    multiTriangle += run.primitiveId[run.count - 1] != run.primitiveId[0];
   };
   rast.draw(fb, std::move(call));
   rast.finish();
   EXPECT_TRUE(ordered);
-  EXPECT_GT(runs, 100);
+  EXPECT_GT(runs, 20);
   EXPECT_GT(multiRow, 10);
+  EXPECT_GT(multiTriangle, 10);
   EXPECT_LE(longest, kTile * kTile);
   EXPECT_GT(longest, kTile);
   // Every pixel a fragment passed at is shaded exactly once (its color is the
