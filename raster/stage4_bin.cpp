@@ -11,6 +11,7 @@ TileGrid makeTileGrid(int width, int height, int tileSize) {
   grid.height = height;
   grid.tilesX = (width + tileSize - 1) / tileSize;
   grid.tilesY = (height + tileSize - 1) / tileSize;
+  grid.tileReciprocal = (uint64_t(1) << 32) / uint64_t(tileSize) + 1;
   return grid;
 }
 
@@ -31,8 +32,8 @@ void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles
   const int size = grid.tileSize;
   bins.offsets.assign(size_t(tiles) + 1, 0);
   auto forEachTile = [&](const PackedTriangle& t, auto&& visit) {
-    const int tx0 = t.minX / size, tx1 = t.maxX / size;
-    const int ty0 = t.minY / size, ty1 = t.maxY / size;
+    const int tx0 = grid.tileOf(t.minX), tx1 = grid.tileOf(t.maxX);
+    const int ty0 = grid.tileOf(t.minY), ty1 = grid.tileOf(t.maxY);
     if (byBounds || (tx0 == tx1 && ty0 == ty1)) {
       for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx) visit(ty * grid.tilesX + tx);

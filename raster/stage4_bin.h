@@ -21,7 +21,13 @@ struct TileGrid {
   int tileSize = kDefaultTileSize;
   int tilesX = 0, tilesY = 0;
   int width = 0, height = 0;
+  // floor(2^32 / tileSize) + 1: for a pixel coordinate p in [0, 2^23),
+  // (p * tileReciprocal) >> 32 is p / tileSize exactly (the error term,
+  // below p / 2^32, stays under 1 / tileSize for tiles up to 512), without
+  // the integer division that was a third of binning's time.
+  uint64_t tileReciprocal = 0;
   int tileCount() const { return tilesX * tilesY; }
+  int tileOf(int pixel) const { return int((uint64_t(uint32_t(pixel)) * tileReciprocal) >> 32); }
 };
 
 TileGrid makeTileGrid(int width, int height, int tileSize);

@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(test_raster
+  test_bin.cpp
   test_blend.cpp
   test_clip.cpp
   test_cull.cpp
