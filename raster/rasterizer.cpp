@@ -31,6 +31,8 @@ namespace {
 // Work is cut into pieces of fixed size; results never depend on the size.
 constexpr uint32_t kVerticesPerTask = 4096;
 constexpr uint32_t kTrianglesPerChunk = 4096;
+// A chunk's store of clipped vertices' varyings is indexed below kClippedVertex.
+static_assert(uint64_t(kTrianglesPerChunk) * kMaxPolygonVertices * kMaxVaryings < kClippedVertex);
 // How many binned triangles ahead a tile prefetches.
 constexpr uint32_t kPrefetchAhead = 4;
 
@@ -318,7 +320,10 @@ class TileVisibility {
   }
 
   // Shades each recorded triangle's pixels, in the order the triangles came
-  // and each one's pixels row by row; then forgets them.
+  // and each one's pixels row by row (a run shader's gathered into runs,
+  // shaded when a run is full, another draw's triangle comes, or at the
+  // end); then forgets them. The pixels are distinct, so the order of their
+  // writes does not matter.
   void shade(Framebuffer& fb) {
     if (triangles_.empty()) return;
     // Counting sort of the pixels by winner.

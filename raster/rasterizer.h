@@ -74,8 +74,8 @@ struct FragmentRun {
   const int* x = nullptr;        // count columns
   const int* y = nullptr;        // count rows
   const float* depth = nullptr;  // count window depths
-  const bool* frontFacing = nullptr;      // count facings
-  const uint32_t* primitiveId = nullptr;  // count primitive indices
+  const bool* frontFacings = nullptr;      // count facings
+  const uint32_t* primitiveIds = nullptr;  // count primitive indices
   const float* varyings = nullptr;
   int stride = 0;  // floats from one varying's row to the next's
   const float* varying(int k) const { return varyings + size_t(k) * size_t(stride); }

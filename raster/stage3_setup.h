@@ -21,7 +21,7 @@ namespace sl::raster {
 // triangle (a million small triangles copied 120 MB a frame this way): the
 // index of one of the draw's vertices, shared by the triangles around it, or,
 // with kClippedVertex set, the float offset of a clipped polygon's vertex in
-// the store of its chunk, which stage 2 makes.
+// the store of its chunk, where setup copies the vertices stage 2 makes.
 constexpr uint32_t kClippedVertex = 0x80000000u;
 
 struct SetupTriangle {
@@ -40,7 +40,7 @@ struct SetupTriangle {
   // + dDepthDy * (cy - y0) at pixel centre (cx, cy); polygon offset included.
   double depthAtV0, dDepthDx, dDepthDy, x0, y0;
   float invW[3];
-  uint32_t varyingSource[3];  // each vertex's varyings (VaryingSource)
+  uint32_t varyingSource[3];  // where each vertex's varyings are (kClippedVertex)
   uint32_t primitiveId;
   bool frontFacing;
 };

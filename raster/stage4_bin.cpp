@@ -11,7 +11,7 @@ TileGrid makeTileGrid(int width, int height, int tileSize) {
   grid.height = height;
   grid.tilesX = (width + tileSize - 1) / tileSize;
   grid.tilesY = (height + tileSize - 1) / tileSize;
-  grid.tileReciprocal = (uint64_t(1) << 32) / uint64_t(tileSize) + 1;
+  grid.tileReciprocal = TileGrid::reciprocalOf(tileSize);
   return grid;
 }
 

@@ -25,7 +25,8 @@ struct TileGrid {
   // (p * tileReciprocal) >> 32 is p / tileSize exactly (the error term,
   // below p / 2^32, stays under 1 / tileSize for tiles up to 512), without
   // the integer division that was a third of binning's time.
-  uint64_t tileReciprocal = 0;
+  uint64_t tileReciprocal = reciprocalOf(kDefaultTileSize);
+  static constexpr uint64_t reciprocalOf(int size) { return (uint64_t(1) << 32) / uint64_t(size) + 1; }
   int tileCount() const { return tilesX * tilesY; }
   int tileOf(int pixel) const { return int((uint64_t(uint32_t(pixel)) * tileReciprocal) >> 32); }
 };

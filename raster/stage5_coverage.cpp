@@ -497,12 +497,10 @@ void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const Trian
 
 void VisibleRuns::add(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
                       const int32_t* x, const int32_t* y, int count, Framebuffer& fb) {
-  if (call_ != draw.call) {
-    flush(fb);
-    call_ = draw.call;
-  }
+  if (call_ != draw.call) flush(fb);
   for (int start = 0; start < count;) {
     if (count_ == kCapacity) flush(fb);
+    call_ = draw.call;
     const int added = std::min(kCapacity - count_, count - start);
     int32_t* xs = x_ + count_;
     int32_t* ys = y_ + count_;
@@ -515,16 +513,16 @@ void VisibleRuns::add(const DrawExecution& draw, const SetupTriangle& t, const T
     std::fill_n(primitiveId_ + count_, added, t.primitiveId);
     BatchWeights w;
     batchWeights(t, xs, ys, added, w);
-    interpolateRows(w, triangleVaryings, call_->varyingCount, added, varyings_ + count_, kCapacity);
+    interpolateRows(w, triangleVaryings, draw.call->varyingCount, added, varyings_ + count_, kCapacity);
     count_ += added;
     start += added;
   }
 }
 
 void VisibleRuns::flush(Framebuffer& fb) {
-  if (count_ == 0) return;
-  shadeRun(*call_, {count_, x_, y_, depth_, frontFacing_, primitiveId_, varyings_, kCapacity}, fb);
+  if (count_ > 0) shadeRun(*call_, {count_, x_, y_, depth_, frontFacing_, primitiveId_, varyings_, kCapacity}, fb);
   count_ = 0;
+  call_ = nullptr;
 }
 
 }  // namespace sl::raster

@@ -169,7 +169,7 @@ Planes render(int threads, int tileSize, bool referencePath = false) {
           const float v3 = run.varying(3)[k];
           out.color[0][k] = glm::vec4(run.varying(0)[k], run.varying(1)[k] * run.depth[k],
                                       run.varying(2)[k] + 0.001f * float(run.x[k] - run.y[k]),
-                                      run.frontFacing[k] ? v3 : 0.5f * v3);
+                                      run.frontFacings[k] ? v3 : 0.5f * v3);
         }
       };
     }

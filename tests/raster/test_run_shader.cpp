@@ -42,7 +42,7 @@ RunShader runShader() {
     for (int k = 0; k < run.count; ++k) {
       float v[kVaryings];
       for (int i = 0; i < kVaryings; ++i) v[i] = run.varying(i)[k];
-      out.color[0][k] = shade(v, run.x[k], run.y[k], run.depth[k], run.frontFacing[k], run.primitiveId[k]);
+      out.color[0][k] = shade(v, run.x[k], run.y[k], run.depth[k], run.frontFacings[k], run.primitiveIds[k]);
       out.color[1][k] = glm::vec4(v[4], float(run.x[k]), float(run.y[k]), 1.0f);
     }
   };
@@ -123,17 +123,17 @@ TEST(RunShader, RunsAreOneTilesFragmentsRowByRow) {
     ordered = ordered && run.count >= 1 && run.stride >= run.count && out.color[1] == nullptr;
     std::set<uint32_t> finished;  // triangles whose fragments came before another's in this run
     for (int k = 0; k < run.count; ++k) {
-      if (k > 0 && run.primitiveId[k] == run.primitiveId[k - 1]) {
+      if (k > 0 && run.primitiveIds[k] == run.primitiveIds[k - 1]) {
         ordered = ordered && (run.y[k] > run.y[k - 1] || (run.y[k] == run.y[k - 1] && run.x[k] > run.x[k - 1]));
       } else if (k > 0) {
-        finished.insert(run.primitiveId[k - 1]);
-        ordered = ordered && finished.count(run.primitiveId[k]) == 0;
+        finished.insert(run.primitiveIds[k - 1]);
+        ordered = ordered && finished.count(run.primitiveIds[k]) == 0;
       }
       ordered = ordered && run.x[k] / kTile == run.x[0] / kTile && run.y[k] / kTile == run.y[0] / kTile;
       out.color[0][k] = glm::vec4(1.0f);
     }
     multiRow += run.y[run.count - 1] != run.y[0];
-    multiTriangle += run.primitiveId[run.count - 1] != run.primitiveId[0];
+    multiTriangle += run.primitiveIds[run.count - 1] != run.primitiveIds[0];
   };
   rast.draw(fb, std::move(call));
   rast.finish();
@@ -192,6 +192,48 @@ TEST(RunShader, FullBatchesFlushWithinATriangle) {
   EXPECT_EQ(*std::max_element(runCounts.begin(), runCounts.end()), kMaxTileSize);
   // Each triangle covers at least half the first tile's 512 x 24 pixels.
   EXPECT_GT(runCounts.size(), size_t(2 * 12));
+}
+
+// Visible-only runs hold one draw's fragments: opaque run-shader draws with
+// different shaders and varying counts, in one batch, interleaved in every
+// tile, give the bytes of the reference path (which shades each fragment on
+// its own), and no run holds two draws' fragments.
+TEST(RunShader, RunsNeverMixDraws) {
+  auto taggedShader = [](int draw, int varyings, std::vector<int>* runDraws) -> RunShader {
+    return [draw, varyings, runDraws](const FragmentRun& run, FragmentRunOut& out) {
+      if (runDraws) runDraws->push_back(draw);
+      for (int k = 0; k < run.count; ++k) {
+        const float last = run.varying(varyings - 1)[k];
+        out.color[0][k] = glm::vec4(float(draw), run.varying(0)[k], last * float(draw + 1), run.depth[k]);
+      }
+    };
+  };
+  auto render = [&](const RasterConfig& config, std::vector<int>* runDraws) {
+    Rasterizer rast(config);
+    Framebuffer fb = makeFramebuffer(kW, kH, 1);
+    clearAll(rast, fb, glm::vec4(0.5f));
+    RenderState state;
+    state.depth = {true, CompareFunc::LessEqual, true, false};
+    for (int draw = 0; draw < 6; ++draw) {
+      const int varyings = draw % 2 == 0 ? 2 : kVaryings;
+      DrawCall call = makeDraw(state, randomTriangles(40, 100 + uint32_t(draw)), nullptr, varyings);
+      call.runShader = taggedShader(draw, varyings, runDraws);
+      rast.draw(fb, std::move(call));
+    }
+    rast.finish();
+    return Result{fb.color(0), {}, fb.depth(), fb.stencil()};
+  };
+  std::vector<int> runDraws;
+  const Result reference = render(RasterConfig{1, 16, true}, nullptr);
+  expectSameBytes(render(RasterConfig{1, 16}, &runDraws), reference);
+  expectSameBytes(render(RasterConfig{2, 64}, nullptr), reference);
+  // Every draw was shaded in runs of its own, and runs of several draws came
+  // one after another within tiles.
+  std::set<int> drawsShaded(runDraws.begin(), runDraws.end());
+  EXPECT_EQ(drawsShaded.size(), 6u);
+  int changes = 0;
+  for (size_t i = 1; i < runDraws.size(); ++i) changes += runDraws[i] != runDraws[i - 1];
+  EXPECT_GT(changes, 20);
 }
 
 // A target the shader leaves alone is written with zeros, as FragmentOut's
