@@ -79,10 +79,17 @@ Result render(bool useRunShader, const RasterConfig& config) {
   return {fb.color(0), fb.color(1), fb.depth(), fb.stencil()};
 }
 
+// Same size and the same bytes (an empty plane, a target the framebuffer
+// does not have, has no data to compare: memcmp must not see its null).
+template <class T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
 void expectSameBytes(const Result& a, const Result& b) {
-  EXPECT_EQ(std::memcmp(a.color0.data(), b.color0.data(), a.color0.size() * sizeof(glm::vec4)), 0) << "target 0";
-  EXPECT_EQ(std::memcmp(a.color1.data(), b.color1.data(), a.color1.size() * sizeof(glm::vec4)), 0) << "target 1";
-  EXPECT_EQ(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)), 0) << "depth";
+  EXPECT_TRUE(sameBytes(a.color0, b.color0)) << "target 0";
+  EXPECT_TRUE(sameBytes(a.color1, b.color1)) << "target 1";
+  EXPECT_TRUE(sameBytes(a.depth, b.depth)) << "depth";
   EXPECT_EQ(a.stencil, b.stencil) << "stencil";
 }
 
