@@ -34,7 +34,6 @@ SetupContext makeSetupContext(const RenderState& state, int varyingCount, int fb
   ctx.clip = makeClipContext(state, varyingCount, fbWidth, fbHeight);
   ctx.cull = state.cull;
   ctx.polygonOffset = state.polygonOffset;
-  ctx.varyingCount = varyingCount;
   const double vx = ctx.clip.viewportX, vy = ctx.clip.viewportTopY;
   ctx.boundsMinX = int32_t(std::max(0.0, vx));
   ctx.boundsMinY = int32_t(std::max(0.0, vy));

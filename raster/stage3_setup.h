@@ -82,7 +82,6 @@ struct SetupContext {
   ClipContext clip;
   CullState cull;
   PolygonOffset polygonOffset;
-  int varyingCount = 0;
   // Pixel rectangle a triangle may touch: the viewport within the framebuffer.
   int32_t boundsMinX = 0, boundsMinY = 0, boundsMaxX = 0, boundsMaxY = 0;
 };
