@@ -171,7 +171,10 @@ void wrappingStencilTriangle(const DrawExecution& draw, const SetupTriangle& t, 
       const float storedDepth = depthRow[x];
       const bool pass = compare<float>(Func, depth, storedDepth);
       const uint8_t stored = stencilRow[x];
-      const uint8_t updated = wrapped(stored, pass ? passStep : failStep, writeMask);
+      // The step chosen by a mask, not a branch: passes and fails mix
+      // along a row where a volume crosses the stored depths.
+      const uint8_t step = uint8_t(failStep ^ ((passStep ^ failStep) & -uint8_t(pass)));
+      const uint8_t updated = wrapped(stored, step, writeMask);
       writes += updated != stored;
       stencilRow[x] = updated;
       if constexpr (WriteDepth) depthRow[x] = pass ? depth : storedDepth;
@@ -182,9 +185,6 @@ void wrappingStencilTriangle(const DrawExecution& draw, const SetupTriangle& t, 
   stats.fragmentsPassed += passed;
   stats.stencilWrites += writes;
 }
-
-using WrappingStencilTriangleFn = void (*)(const DrawExecution&, const SetupTriangle&, const TileRect&,
-                                           TileDepthBounds*, uint8_t, uint8_t, uint8_t, Framebuffer&, RasterStats&);
 
 using WrappingStencilTriangleFn = void (*)(const DrawExecution&, const SetupTriangle&, const TileRect&,
                                            TileDepthBounds*, uint8_t, uint8_t, uint8_t, Framebuffer&, RasterStats&);
