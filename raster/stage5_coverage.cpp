@@ -148,12 +148,11 @@ namespace {
 
 // Depth-only fragments (no shader to run, no stencil): the shadow-map pass.
 // Branch-free, so the compiler vectorises it: a failed test stores back the
-// value it read (the tile is this worker's alone), and the counts are summed
+// value it read (the tile is this worker's alone), and the count is summed
 // in 32 bits over a span of at most a tile's width.
 template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES
-void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
-                   RasterStats& stats) {
+[[gnu::always_inline]] inline uint32_t depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first,
+                                                     int last, int y, float* depthRow) {
   const double row = rowDepth(t, y);
   uint32_t passed = 0;
   for (int x = first; x <= last; ++x) {
@@ -163,6 +162,24 @@ void depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first,
     if constexpr (WriteDepth) depthRow[x] = pass ? depth : stored;
     passed += pass;
   }
+  return passed;
+}
+
+// A depth-only triangle's fragments in a tile, the span loop inlined into
+// the row walk: one call through the clones' dispatch per triangle rather
+// than per row (the spheres' light pass draws 1M triangles of 2.5
+// fragments each).
+template <CompareFunc Func, bool WriteDepth>
+SL_SIMD_CLONES
+void depthOnlyTriangle(const DrawExecution& draw, const SetupTriangle& t, int xa, int xb, int ya, int yb,
+                       Framebuffer& fb, RasterStats& stats) {
+  uint64_t covered = 0, passed = 0;
+  float* depth = fb.depth().data();
+  forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
+    covered += uint64_t(last - first + 1);
+    passed += depthOnlySpan<Func, WriteDepth>(draw, t, first, last, y, depth + fb.pixelIndex(0, y));
+  });
+  stats.fragmentsCovered += covered;
   stats.fragmentsPassed += passed;
 }
 
@@ -406,11 +423,12 @@ void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const Triangl
   }
 }
 
-using DepthOnlySpanFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, float*, RasterStats&);
+using DepthOnlyTriangleFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, int, Framebuffer&,
+                                     RasterStats&);
 
 template <CompareFunc Func, bool WriteDepth>
 struct DepthOnlyLoop {
-  static constexpr DepthOnlySpanFn fn = depthOnlySpan<Func, WriteDepth>;
+  static constexpr DepthOnlyTriangleFn fn = depthOnlyTriangle<Func, WriteDepth>;
 };
 template <CompareFunc Func, bool WriteDepth>
 struct EarlyDepthLoop {
@@ -433,9 +451,10 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   const bool depthOn = call.state.depth.testEnabled && fb.hasDepth();
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
-  const DepthOnlySpanFn depthOnly =
-      !runsShader && !stencilOn && depthOn ? spanLoopFor<DepthOnlyLoop>(call.state.depth.func, call.state.depth.writeMask)
-                                            : nullptr;
+  if (!runsShader && !stencilOn && depthOn) {
+    spanLoopFor<DepthOnlyLoop>(call.state.depth.func, call.state.depth.writeMask)(draw, t, xa, xb, ya, yb, fb, stats);
+    return;
+  }
   // A shader-less stencil pass whose face always passes the stencil test
   // and wraps by constant steps (shadow volumes) takes its own loop.
   if (!runsShader && stencilOn && depthOn && rasterizeWrappingStencil(draw, t, tile, depthBounds, fb, stats)) return;
@@ -451,9 +470,7 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   ShadedBatch batch;
   auto span = [&](int y, int first, int last) {
     stats.fragmentsCovered += uint64_t(last - first + 1);
-    if (depthOnly) {
-      depthOnly(draw, t, first, last, y, fb.depth().data() + fb.pixelIndex(0, y), stats);
-    } else if (!runsShader && stencilOn) {
+    if (!runsShader && stencilOn) {
       stencilSpan(draw, t, first, last, y, depthOn, fb, stats);
     } else if (visibility) {
       float* depthRow = depthOn ? fb.depth().data() + fb.pixelIndex(0, y) : nullptr;
