@@ -40,6 +40,8 @@ constexpr uint32_t kPrefetchAhead = 4;
 struct Chunk {
   uint32_t firstTriangle = 0, triangleCount = 0;
   std::vector<PackedTriangle> triangles;
+  // triangles[i]'s varying setup, for a draw with varyings; else empty.
+  std::vector<VaryingSetup> varyingSetups;
   // The varyings of the clipped polygons' vertices; the other triangles'
   // vertices keep theirs in DrawWork::vertices.
   std::vector<float> varyings;
@@ -80,6 +82,8 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, bool binByBounds, Ch
   const ClipContext& clip = work.exec.setup.clip;
   const size_t varyingCount = size_t(work.call.varyingCount);
   chunk.triangles.reserve(chunk.triangleCount);
+  std::vector<VaryingSetup>* varyingSetups = varyingCount > 0 ? &chunk.varyingSetups : nullptr;
+  if (varyingSetups) varyingSetups->reserve(chunk.triangleCount);
   ClippedPolygon polygon;
   for (uint32_t prim = chunk.firstTriangle; prim < chunk.firstTriangle + chunk.triangleCount; ++prim) {
     ++chunk.stats.trianglesSubmitted;
@@ -105,7 +109,7 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, bool binByBounds, Ch
         continue;
       }
       countSetup(setupTriangle(work.exec.setup, work.snapped[i0], work.snapped[i1], work.snapped[i2], {i0, i1, i2},
-                               prim, chunk.triangles),
+                               prim, chunk.triangles, varyingSetups),
                  chunk.stats);
       continue;
     }
@@ -129,7 +133,7 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, bool binByBounds, Ch
     // A clipped polygon is convex: draw it as a fan, which keeps its facing.
     for (int i = 1; i + 1 < count; ++i) {
       countSetup(setupTriangle(work.exec.setup, snapped[0], snapped[i], snapped[i + 1],
-                               {source[0], source[i], source[i + 1]}, prim, chunk.triangles),
+                               {source[0], source[i], source[i + 1]}, prim, chunk.triangles, varyingSetups),
                  chunk.stats);
     }
   }
@@ -252,6 +256,7 @@ void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vecto
       chunk.firstTriangle = uint32_t(c) * kTrianglesPerChunk;
       chunk.triangleCount = std::min(kTrianglesPerChunk, w.triangleCount - chunk.firstTriangle);
       chunk.triangles.clear();
+      chunk.varyingSetups.clear();
       chunk.varyings.clear();
       chunk.stats = {};
     }
@@ -292,9 +297,16 @@ void setupAllChunks(WorkerPool& pool, std::span<DrawWork> draws, const TileGrid&
   });
 }
 
-// Where the triangle's vertices keep their varyings (kClippedVertex).
+// Triangle `index` of a chunk, set up for drawing.
+SetupTriangle unpackTriangle(const Chunk& chunk, uint32_t index) {
+  return unpack(chunk.triangles[index], chunk.varyingSetups.empty() ? nullptr : &chunk.varyingSetups[index]);
+}
+
+// Where the triangle's vertices keep their varyings (kClippedVertex); none
+// for a draw without varyings.
 TriangleVaryings varyingsOf(const DrawWork& work, const Chunk& chunk, const SetupTriangle& t) {
-  TriangleVaryings varyings;
+  TriangleVaryings varyings{};
+  if (work.call.varyingCount == 0) return varyings;
   for (int i = 0; i < 3; ++i) {
     const uint32_t source = t.varyingSource[i];
     varyings.vertex[i] = source & kClippedVertex ? chunk.varyings.data() + (source & ~kClippedVertex)
@@ -311,12 +323,12 @@ class TileVisibility {
 
   // Out of line: inlined, it slowed the tile loop of every other pass
   // (the box field's depth pass by 3 %).
-  [[gnu::noinline]] void test(const DrawWork& work, const Chunk& chunk, const PackedTriangle& packed,
-                              const SetupTriangle& t, Framebuffer& fb, RasterStats& stats) {
+  [[gnu::noinline]] void test(const DrawWork& work, const Chunk& chunk, uint32_t index, const SetupTriangle& t,
+                              Framebuffer& fb, RasterStats& stats) {
     if (winners_.empty()) winners_.assign(size_t(width_) * size_t(rect_.y1 - rect_.y0), kNone);
     const VisibilityRecord record{winners_.data(), int32_t(triangles_.size())};
     rasterizeTriangle(work.exec, t, {}, rect_, fb, stats, &record);
-    triangles_.push_back({&work, &chunk, &packed});
+    triangles_.push_back({&work, &chunk, index});
   }
 
   // Shades each recorded triangle's pixels, in the order the triangles came
@@ -346,7 +358,7 @@ class TileVisibility {
       const int count = int(start[i + 1] - start[i]);
       if (count == 0) continue;
       const Recorded& r = triangles_[i];
-      const SetupTriangle t = unpack(*r.packed);
+      const SetupTriangle t = unpackTriangle(*r.chunk, r.index);
       const TriangleVaryings varyings = varyingsOf(*r.work, *r.chunk, t);
       if (r.work->call.runShader) {
         runs_.add(r.work->exec, t, varyings, x.data() + start[i], y.data() + start[i], count, fb);
@@ -364,7 +376,7 @@ class TileVisibility {
   struct Recorded {
     const DrawWork* work;
     const Chunk* chunk;
-    const PackedTriangle* packed;
+    uint32_t index;  // in the chunk's triangles
   };
   TileRect rect_;
   int width_;
@@ -407,14 +419,14 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
         // The triangles of a tile are scattered through the chunk: fetch the
         // next ones while this one is drawn (measured: README, Performance).
         if (e + kPrefetchAhead < end) {
-          const PackedTriangle* next = &chunk.triangles[chunk.bins.entries[e + kPrefetchAhead]];
-          __builtin_prefetch(next);
-          __builtin_prefetch(reinterpret_cast<const char*>(next) + sizeof(PackedTriangle) - 1);
+          const uint32_t next = chunk.bins.entries[e + kPrefetchAhead];
+          __builtin_prefetch(&chunk.triangles[next]);  // one cache line
+          if (!chunk.varyingSetups.empty()) __builtin_prefetch(&chunk.varyingSetups[next]);
         }
-        const PackedTriangle& packed = chunk.triangles[chunk.bins.entries[e]];
-        const SetupTriangle t = unpack(packed);
+        const uint32_t index = chunk.bins.entries[e];
+        const SetupTriangle t = unpackTriangle(chunk, index);
         if (visibleOnly) {
-          visibility.test(w, chunk, packed, t, fb, stats);
+          visibility.test(w, chunk, index, t, fb, stats);
           continue;
         }
         const TriangleVaryings varyings = varyingsOf(w, chunk, t);

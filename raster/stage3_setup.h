@@ -48,8 +48,9 @@ struct SetupTriangle {
 // What setup stores of a triangle until its tiles draw it: the snapped
 // vertices instead of the edge functions made from them, about half of
 // SetupTriangle's size. A scene of a million small triangles writes and
-// reads every one once, so this size is the pass's memory traffic.
-struct PackedTriangle {
+// reads every one once, so this size is the pass's memory traffic: one
+// cache line, with what only varyings need kept apart (VaryingSetup).
+struct alignas(64) PackedTriangle {
   // Not zeroed: setup writes every field in place (value-initialisation
   // would clear the whole triangle first, 3 % of the spheres' depth pass).
   PackedTriangle() {}  // not `= default`, which value-initialisation zeroes
@@ -59,13 +60,23 @@ struct PackedTriangle {
   int32_t x[3], y[3];
   int16_t minX, minY, maxX, maxY;  // as SetupTriangle (kMaxFramebufferSide fits)
   double depthAtV0, dDepthDx, dDepthDy;
-  float invW[3];
-  uint32_t varyingSource[3];
   uint32_t primitiveId;
   bool frontFacing;
 };
 
 static_assert(kMaxFramebufferSide <= 32768);
+static_assert(sizeof(PackedTriangle) == 64);
+
+// What only the interpolation of varyings reads of a packed triangle, in
+// its vertices' order: kept in an array beside the triangles, and written
+// only for draws with varyings, so that the depth and stencil passes of the
+// shadow techniques neither write nor read it (the spheres' depth pass took
+// 4 % less with 64-byte triangles than with 88).
+struct VaryingSetup {
+  VaryingSetup() {}  // not zeroed, like PackedTriangle
+  float invW[3];
+  uint32_t varyingSource[3];  // where each vertex's varyings are (kClippedVertex)
+};
 
 // SetupTriangle's edge functions and biases, rebuilt from the vertices.
 struct EdgeFunctions {
@@ -75,8 +86,9 @@ struct EdgeFunctions {
 EdgeFunctions edgeFunctions(const PackedTriangle& packed);
 
 // The edge functions, bias and depth plane origin rebuilt from the vertices,
-// exactly as setup computes them.
-SetupTriangle unpack(const PackedTriangle& packed);
+// exactly as setup computes them; with the triangle's varying setup, or
+// null for a draw without varyings (whose invW and sources nothing reads).
+SetupTriangle unpack(const PackedTriangle& packed, const VaryingSetup* varyingSetup);
 
 struct SetupContext {
   ClipContext clip;
@@ -101,11 +113,12 @@ SnappedVertex snapToFixedPoint(const WindowVertex& w);
 
 // Sets up one triangle from its snapped vertices (a vertex shared by several
 // unclipped triangles is transformed and snapped once, in stage 1's order).
-// When it is emitted, appends it to `triangles`.
+// When it is emitted, appends it to `triangles`, and its varying setup to
+// `varyingSetups` unless that is null (a draw without varyings).
 // `varyingSources` says where each vertex's varyings are (kClippedVertex).
 SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const SnappedVertex& b,
                           const SnappedVertex& c, const std::array<uint32_t, 3>& varyingSources, uint32_t primitiveId,
-                          std::vector<PackedTriangle>& triangles);
+                          std::vector<PackedTriangle>& triangles, std::vector<VaryingSetup>* varyingSetups);
 
 // The minimum resolvable difference r of a float32 depth buffer for a
 // primitive whose largest depth is maxDepth (GL 4.5 §14.6.5): 2^(e - 23)
