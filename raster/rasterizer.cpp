@@ -30,6 +30,7 @@ namespace {
 
 // Work is cut into pieces of fixed size; results never depend on the size.
 constexpr uint32_t kVerticesPerTask = 4096;
+constexpr uint32_t kVerticesPerBlock = 64;
 constexpr uint32_t kTrianglesPerChunk = 4096;
 // A chunk's store of clipped vertices' varyings is indexed below kClippedVertex.
 static_assert(uint64_t(kTrianglesPerChunk) * kMaxPolygonVertices * kMaxVaryings < kClippedVertex);
@@ -43,7 +44,7 @@ struct Chunk {
   // triangles[i]'s varying setup, for a draw with varyings; else empty.
   std::vector<VaryingSetup> varyingSetups;
   // The varyings of the clipped polygons' vertices; the other triangles'
-  // vertices keep theirs in DrawWork::vertices.
+  // vertices keep theirs in DrawWork::shaded.
   std::vector<float> varyings;
   ChunkBins bins;
   RasterStats stats;
@@ -52,7 +53,7 @@ struct Chunk {
 struct DrawWork {
   DrawCall call;
   DrawExecution exec;
-  std::vector<VertexOut> vertices;
+  ShadedVertices shaded;
   std::vector<uint32_t> outcodes;
   // Vertices inside every clip plane (outcode 0), divided, mapped to the
   // viewport and snapped once in stage 1; `windowFinite` as toWindow says.
@@ -89,15 +90,20 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, bool binByBounds, Ch
     ++chunk.stats.trianglesSubmitted;
     const uint32_t i0 = vertexIndex(work.call, 3 * size_t(prim)), i1 = vertexIndex(work.call, 3 * size_t(prim) + 1),
                    i2 = vertexIndex(work.call, 3 * size_t(prim) + 2);
-    if (i0 >= work.vertices.size() || i1 >= work.vertices.size() || i2 >= work.vertices.size()) {
+    const uint32_t vertexCount = work.shaded.size();
+    if (i0 >= vertexCount || i1 >= vertexCount || i2 >= vertexCount) {
       ++chunk.stats.trianglesDegenerate;  // an index past the vertex count draws nothing
       continue;
     }
-    const VertexOut& a = work.vertices[i0];
-    const VertexOut& b = work.vertices[i1];
-    const VertexOut& c = work.vertices[i2];
-    const ClipResult clipped =
-        clipTriangle(clip, a, b, c, work.outcodes[i0], work.outcodes[i1], work.outcodes[i2], polygon);
+    const uint32_t codeA = work.outcodes[i0], codeB = work.outcodes[i1], codeC = work.outcodes[i2];
+    ClipResult clipped = ClipResult::Inside;
+    if (codeA | codeB | codeC) {  // clipping reads the vertices whole
+      VertexOut a, b, c;
+      work.shaded.load(i0, a);
+      work.shaded.load(i1, b);
+      work.shaded.load(i2, c);
+      clipped = clipTriangle(clip, a, b, c, codeA, codeB, codeC, polygon);
+    }
     if (clipped == ClipResult::Outside) {
       ++chunk.stats.trianglesClippedAway;
       continue;
@@ -244,7 +250,7 @@ void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vecto
     w.exec.depthClampMax = clamp ? std::max(range.nearValue, range.farValue) : kInfinity;
     const size_t corners = w.call.indices.empty() ? w.call.vertexCount : w.call.indices.size();
     w.triangleCount = uint32_t(corners / 3);
-    w.vertices.resize(w.call.vertexCount);
+    w.shaded.reset(w.call.vertexCount, w.exec.setup.clip.userPlanes != 0, w.call.varyingCount);
     w.outcodes.resize(w.call.vertexCount);
     w.windows.resize(w.call.vertexCount);
     w.snapped.resize(w.call.vertexCount);
@@ -277,11 +283,20 @@ void shadeAllVertices(WorkerPool& pool, std::span<DrawWork> draws) {
   pool.parallelFor(tasks.size(), [&](size_t t) {
     DrawWork& w = draws[tasks[t].draw];
     const uint32_t begin = tasks[t].index, end = std::min(begin + kVerticesPerTask, w.call.vertexCount);
-    shadeVertices(w.call, begin, end, w.vertices);
-    for (uint32_t i = begin; i < end; ++i) {
-      w.outcodes[i] = vertexOutcode(w.exec.setup.clip, w.vertices[i]);
-      w.windowFinite[i] = w.outcodes[i] == 0 && toWindow(w.exec.setup.clip, w.vertices[i], w.windows[i]);
-      if (w.windowFinite[i]) w.snapped[i] = snapToFixedPoint(w.windows[i]);
+    // Shaded a block at a time into VertexOuts that stay in L1, then
+    // classified, divided, snapped and stored: the shader's stores are
+    // done before the loop that reads them back.
+    std::array<VertexOut, kVerticesPerBlock> block;
+    for (uint32_t first = begin; first < end; first += kVerticesPerBlock) {
+      const uint32_t count = std::min(kVerticesPerBlock, end - first);
+      shadeVertices(w.call, first, std::span(block.data(), count));
+      for (uint32_t k = 0; k < count; ++k) {
+        const uint32_t i = first + k;
+        w.outcodes[i] = vertexOutcode(w.exec.setup.clip, block[k]);
+        w.windowFinite[i] = w.outcodes[i] == 0 && toWindow(w.exec.setup.clip, block[k], w.windows[i]);
+        if (w.windowFinite[i]) w.snapped[i] = snapToFixedPoint(w.windows[i]);
+        w.shaded.store(i, block[k]);
+      }
     }
   });
 }
@@ -310,7 +325,7 @@ TriangleVaryings varyingsOf(const DrawWork& work, const Chunk& chunk, const Setu
   for (int i = 0; i < 3; ++i) {
     const uint32_t source = t.varyingSource[i];
     varyings.vertex[i] = source & kClippedVertex ? chunk.varyings.data() + (source & ~kClippedVertex)
-                                                 : work.vertices[source].varyings.data();
+                                                 : work.shaded.varyings(source);
   }
   return varyings;
 }

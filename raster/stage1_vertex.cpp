@@ -4,16 +4,43 @@
 
 namespace sl::raster {
 
-void shadeVertices(const DrawCall& call, uint32_t begin, uint32_t end, std::span<VertexOut> out) {
-  // Each output starts as the defaults the shader may leave, copied from a
-  // constant: GCC 12 makes `v = VertexOut{}` a `rep stos`, whose start-up
-  // cost per 112-byte vertex was most of this loop's time.
-  static constexpr VertexOut kDefaults{};
-  for (uint32_t i = begin; i < end; ++i) {
-    VertexOut& v = out[i];
-    std::memcpy(&v, &kDefaults, sizeof v);
-    call.vertexShader(i, v);
+namespace {
+// Each output starts as the defaults the shader may leave, copied from a
+// constant: GCC 12 makes `v = VertexOut{}` a `rep stos`, whose start-up
+// cost per 112-byte vertex was most of the shading loop's own time.
+constexpr VertexOut kDefaults{};
+}  // namespace
+
+void shadeVertices(const DrawCall& call, uint32_t begin, std::span<VertexOut> out) {
+  for (size_t k = 0; k < out.size(); ++k) {
+    std::memcpy(&out[k], &kDefaults, sizeof(VertexOut));
+    call.vertexShader(begin + uint32_t(k), out[k]);
   }
+}
+
+void ShadedVertices::reset(uint32_t count, bool clipDistances, int varyingCount) {
+  count_ = count;
+  clipDistanceCount_ = clipDistances ? size_t(kMaxClipPlanes) : 0;
+  varyingCount_ = size_t(varyingCount);
+  varyingOffset_ = 4 + clipDistanceCount_;
+  stride_ = varyingOffset_ + varyingCount_;
+  data_.resize(size_t(count) * stride_);
+}
+
+// Plain loops rather than memcpy's calls for sizes known only at run time.
+void ShadedVertices::store(uint32_t vertex, const VertexOut& v) {
+  float* p = data_.data() + size_t(vertex) * stride_;
+  std::memcpy(p, &v.clip, sizeof v.clip);
+  if (clipDistanceCount_) std::memcpy(p + 4, v.clipDistance.data(), sizeof v.clipDistance);
+  for (size_t k = 0; k < varyingCount_; ++k) p[varyingOffset_ + k] = v.varyings[k];
+}
+
+void ShadedVertices::load(uint32_t vertex, VertexOut& v) const {
+  const float* p = data_.data() + size_t(vertex) * stride_;
+  std::memcpy(&v, &kDefaults, sizeof v);
+  std::memcpy(&v.clip, p, sizeof v.clip);
+  if (clipDistanceCount_) std::memcpy(v.clipDistance.data(), p + 4, sizeof v.clipDistance);
+  for (size_t k = 0; k < varyingCount_; ++k) v.varyings[k] = p[varyingOffset_ + k];
 }
 
 }  // namespace sl::raster

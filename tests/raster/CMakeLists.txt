@@ -16,6 +16,7 @@ add_executable(test_raster
   test_interpolation.cpp
   test_polygon_offset.cpp
   test_run_shader.cpp
+  test_shaded_vertices.cpp
   test_stencil.cpp
   test_stencil_op_value.cpp
   test_visible_only.cpp

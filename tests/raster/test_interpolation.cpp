@@ -137,6 +137,57 @@ TEST(PerspectiveInterpolation, EqualWIsAffine) {
   expectPerspectiveCorrect(s, {0, 1, 2, 3}, 1000);
 }
 
+// A triangle with a vertex behind the eye is clipped at the near plane
+// (stage 2). The polygon's new vertices take varyings interpolated in clip
+// space from the stored vertices, so every covered pixel still has the value
+// of the point of the triangle seen through its centre: the same
+// clip-space barycentrics as the unclipped triangle's.
+TEST(PerspectiveInterpolation, ClippedTriangleKeepsTheValuesOfItsPlane) {
+  const glm::dmat4 clipFromEye = glm::perspective(glm::radians(50.0), 1.0, 0.5, 100.0);
+  const std::array<glm::dvec3, 3> eye = {glm::dvec3(-1.5, -1.0, -2.0), glm::dvec3(1.5, -0.8, -2.5),
+                                         glm::dvec3(0.2, 0.6, 1.0)};
+  Geometry g;
+  for (int k = 0; k < 3; ++k) {
+    g.clip.push_back(glm::vec4(clipFromEye * glm::dvec4(eye[size_t(k)], 1.0)));
+    std::array<float, kMaxVaryings> a{};
+    a[0] = float(-eye[size_t(k)].z);                        // eye depth
+    a[1] = float(eye[size_t(k)].x + 2.0 * eye[size_t(k)].y);  // an affine function of eye position
+    g.varyings.push_back(a);
+  }
+  ASSERT_LT(g.clip[2].w, 0.0f) << "the third vertex is behind the eye";
+  std::array<glm::dvec4, 3> stored;  // as the rasterizer has them: floats
+  for (int k = 0; k < 3; ++k) stored[size_t(k)] = glm::dvec4(g.clip[size_t(k)]);
+  const std::array<std::array<float, kMaxVaryings>, 3> values = {g.varyings[0], g.varyings[1], g.varyings[2]};
+
+  Rasterizer rast;
+  Framebuffer fb = makeFramebuffer(kW, kH);
+  clearAll(rast, fb);
+  rast.draw(fb, makeDraw(RenderState{}, std::move(g),
+                         [](const FragmentIn& in, FragmentOut& out) {
+                           out.color[0] = glm::vec4(in.varyings[0], in.varyings[1], 0.0f, 1.0f);
+                           return true;
+                         },
+                         2));
+  rast.finish();
+
+  int checked = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const glm::vec4 actual = colorAt(fb, x, y);
+      if (actual.a != 1.0f) continue;  // not covered
+      const ClipHit hit = solveClipTriangle(stored, ndcXFromImage(x + 0.5, kW), ndcYFromImage(y + 0.5, kH));
+      ASSERT_TRUE(hit.valid);
+      for (int ch = 0; ch < 2; ++ch) {
+        const double f0 = values[0][size_t(ch)], f1 = values[1][size_t(ch)], f2 = values[2][size_t(ch)];
+        const double expected = hit.l.x * f0 + hit.l.y * f1 + hit.l.z * f2;
+        const double bound = tol::kClippedVaryingRelative * std::max({std::fabs(f0), std::fabs(f1), std::fabs(f2)});
+        ASSERT_NEAR(actual[ch], expected, bound) << "varying " << ch << " at pixel " << x << "," << y;
+      }
+      ++checked;
+    }
+  EXPECT_GE(checked, 500);
+}
+
 // A triangle's vertices name where their varyings are in 31 bits (the 32nd
 // marks a clipped polygon's vertex, stage3_setup.h): a draw of more vertices
 // is refused when it is submitted, not drawn with the wrong varyings.

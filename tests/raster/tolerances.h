@@ -80,6 +80,17 @@ inline constexpr double kEdgeMarginPixels = 0x1p-7;
 // scenes, so the bound still separates right from wrong by 600x.
 inline constexpr double kVaryingRelative = 0x1p-16;
 
+// The same for a triangle clipped at the near plane, whose vertices are not
+// on the snap grid (one is behind the eye, and the clipper makes the rest):
+// snapping moves each by up to 2^-9 px per axis (kSnapPixels), and the
+// clipped polygon is drawn as a fan whose triangles can be slivers, where
+// that move is a sizeable part of a triangle's height, so the plane drawn
+// tilts away from the analytic one. The largest error measured on the
+// test's triangle is 3.5e-4 of its largest value (the same before and after
+// stage 1 kept its vertices compactly); 2^-10 = 9.8e-4 is 2.8 times that. A
+// clipped vertex that lost its varyings errs by the whole value.
+inline constexpr double kClippedVaryingRelative = 0x1p-10;
+
 // --- Blending (GL 4.5 §17.3.8) -----------------------------------------------
 
 // Blend inputs in the tests are dyadic rationals with few bits (multiples of
