@@ -16,5 +16,6 @@ target_link_libraries(shadowlab_raster PUBLIC glm::glm PRIVATE Threads::Threads)
 # The shadow volumes' rows that need a depth per pixel are short (1.2 columns
 # on the spheres): GCC's vectorised version of that loop, once its step is
 # chosen without a branch, made the peer's spheres stencil pass 4 % slower
-# than the scalar loop (152 against 146 ms).
+# than the scalar loop (152 against 146 ms). The file's other long loops step
+# the stencil in explicit 16-byte vectors instead.
 set_source_files_properties(stage5_wrapping_stencil.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-vectorize)

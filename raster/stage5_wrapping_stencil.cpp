@@ -120,8 +120,13 @@ SL_SIMD_CLONES
     coveredHere += uint64_t(last - first + 1);
     if (!changes) return;
     uint8_t* stencilRow = fb.stencil().data() + fb.pixelIndex(0, y);
-    if (last - first < kStencilWindow && tile.x1 - tile.x0 >= kStencilWindow) {
-      writesHere += stepStencilWindow(stencilRow, first, last, tile.x1, step, writeMask);
+    if (tile.x1 - tile.x0 >= kStencilWindow) {
+      // Whole windows from the first column, then one for the rest, which
+      // leaves the columns before it as they are.
+      int x = first;
+      for (; last - x >= kStencilWindow; x += kStencilWindow)
+        writesHere += stepStencilWindow(stencilRow, x, x + kStencilWindow - 1, tile.x1, step, writeMask);
+      writesHere += stepStencilWindow(stencilRow, x, last, tile.x1, step, writeMask);
       return;
     }
     for (int x = first; x <= last; ++x) {
