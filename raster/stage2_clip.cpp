@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 namespace sl::raster {
 
@@ -39,15 +40,28 @@ uint32_t activePlanes(const ClipContext& ctx) {
 
 // Bit p set: the vertex is outside plane p, one of `planes`. NaN distances
 // count as outside. Every plane's distance is found, as planeDistance finds
-// it, and the inactive ones are masked off: a loop over the active planes
-// with a switch on each took more than the rest of the stage's work on a
-// vertex (zdm2's depth pass: 18.1 to 16.7 ms).
+// it, four planes to a vector, and the inactive ones are masked off: a loop
+// over the active planes with a switch on each took more than the rest of
+// the stage's work on a vertex (zdm2's depth pass: 18.1 to 16.7 ms), and
+// fifteen scalar comparisons a third of it.
 uint32_t outcode(const ClipContext& ctx, uint32_t planes, const VertexOut& v) {
-  std::array<float, kClipPlaneCount> distance;
-  for (int plane = 0; plane < kPlaneUser; ++plane) distance[size_t(plane)] = planeDistance(ctx, plane, v);
-  for (int k = 0; k < kMaxClipPlanes; ++k) distance[size_t(kPlaneUser) + size_t(k)] = v.clipDistance[size_t(k)];
-  uint32_t code = 0;
-  for (int plane = 0; plane < kClipPlaneCount; ++plane) code |= uint32_t(!(distance[size_t(plane)] >= 0.0f)) << plane;
+  using Lanes = float __attribute__((vector_size(16)));
+  using Mask = int32_t __attribute__((vector_size(16)));
+  const glm::vec4& p = v.clip;
+  const float near = ctx.depthMode == DepthMode::ZeroToOne ? p.z : p.z + p.w;
+  const float guardX = float(ctx.guardX) * p.w, guardY = float(ctx.guardY) * p.w;
+  const Lanes wNearFar = {p.w - kMinClipW, near, p.w - p.z, 0.0f};
+  const Lanes guard = {guardX + p.x, guardX - p.x, guardY + p.y, guardY - p.y};
+  Lanes user[2];
+  static_assert(sizeof user == sizeof v.clipDistance);
+  std::memcpy(user, v.clipDistance.data(), sizeof user);
+  // Each plane's bit where it is outside (not >= 0, so NaN too), the four
+  // vectors' bits gathered lane by lane before the lanes are.
+  const Mask outside = (~(wNearFar >= Lanes{}) & Mask{1 << kPlaneW, 1 << kPlaneNear, 1 << kPlaneFar, 0}) |
+                       (~(guard >= Lanes{}) & (Mask{1, 2, 4, 8} << kPlaneGuard)) |
+                       (~(user[0] >= Lanes{}) & (Mask{1, 2, 4, 8} << kPlaneUser)) |
+                       (~(user[1] >= Lanes{}) & (Mask{1, 2, 4, 8} << (kPlaneUser + 4)));
+  const uint32_t code = uint32_t(outside[0] | outside[1] | outside[2] | outside[3]);
   return code & planes;
 }
 

@@ -205,6 +205,21 @@ ClipScene clipDistanceScene(uint8_t enabled) {
 
 TEST(ClipDistance, OnePlaneKeepsThePositiveSide) { expectScene(clipDistanceScene(0b0000'0001), 1000); }
 
+// Plane 0's half-plane written to each clip distance in turn, and only that
+// one enabled: every index is read, classified and clipped on its own.
+TEST(ClipDistance, EveryIndexClipsOnItsOwn) {
+  for (int k = 0; k < kMaxClipPlanes; ++k) {
+    SCOPED_TRACE("clip distance " + std::to_string(k));
+    ClipScene scene = clipDistanceScene(uint8_t(1u << k));
+    for (std::array<float, kMaxClipPlanes>& d : scene.clipDistances) {
+      const float kept = d[0];
+      d.fill(-1.0f);  // the others would clip everything, were they read as enabled
+      d[size_t(k)] = kept;
+    }
+    expectScene(scene, 1000);
+  }
+}
+
 TEST(ClipDistance, SeveralPlanesIntersect) { expectScene(clipDistanceScene(0b0101'1001), 500); }
 
 TEST(ClipDistance, DisabledBitsAreIgnored) {
