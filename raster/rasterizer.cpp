@@ -86,11 +86,11 @@ void setupChunk(const DrawWork& work, const TileGrid& grid, bool binByBounds, Ch
   std::vector<VaryingSetup>* varyingSetups = varyingCount > 0 ? &chunk.varyingSetups : nullptr;
   if (varyingSetups) varyingSetups->reserve(chunk.triangleCount);
   ClippedPolygon polygon;
+  const uint32_t vertexCount = work.shaded.size();
   for (uint32_t prim = chunk.firstTriangle; prim < chunk.firstTriangle + chunk.triangleCount; ++prim) {
     ++chunk.stats.trianglesSubmitted;
     const uint32_t i0 = vertexIndex(work.call, 3 * size_t(prim)), i1 = vertexIndex(work.call, 3 * size_t(prim) + 1),
                    i2 = vertexIndex(work.call, 3 * size_t(prim) + 2);
-    const uint32_t vertexCount = work.shaded.size();
     if (i0 >= vertexCount || i1 >= vertexCount || i2 >= vertexCount) {
       ++chunk.stats.trianglesDegenerate;  // an index past the vertex count draws nothing
       continue;
