@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 
 #include "raster/stage5_coverage.h"
@@ -118,11 +119,46 @@ struct EdgeWalk {
   int64_t divisor = 0, rowQuotient = 0, rowRemainder = 0;  // d, Q, R
 };
 
+// A triangle at most this many columns wide in a tile has its rows found
+// pixel by pixel: each column's centre tested against the three edges (the
+// sign of the three values ORed is the pixel's), which costs less than the
+// divisions that find a wider row's ends. The spheres' light pass draws 1M
+// triangles of 2.5 fragments each: 80 against 91 ms; 8 columns were slower
+// than 4 (88 ms).
+constexpr int kNarrowColumns = 4;
+
+// Calls span(y, first, last) for each row of [ya, yb] of a triangle at most
+// kNarrowColumns wide within [xa, xb]. A triangle's covered centres in a row
+// are contiguous (it is convex), so the row's mask gives its span.
+template <class Span>
+[[gnu::always_inline]] inline void forEachNarrowSpan(const SetupTriangle& t, int xa, int xb, int ya, int yb,
+                                                     Span&& span) {
+  int64_t rowStart[3];
+  for (int i = 0; i < 3; ++i) rowStart[i] = biasedEdge(t, i, xa, ya);
+  const unsigned columns = (1u << (xb - xa + 1)) - 1;
+  for (int y = ya; y <= yb; ++y) {
+    unsigned inside = 0;
+    for (int k = 0; k < kNarrowColumns; ++k) {
+      const int64_t anyEdge = (rowStart[0] + t.stepX[0] * k) | (rowStart[1] + t.stepX[1] * k) |
+                              (rowStart[2] + t.stepX[2] * k);
+      inside |= unsigned(anyEdge >= 0) << k;
+    }
+    inside &= columns;
+    if (inside) span(y, xa + std::countr_zero(inside), xa + (31 - std::countl_zero(inside)));
+    for (int i = 0; i < 3; ++i) rowStart[i] += t.stepY[i];
+  }
+}
+
 // Calls span(y, first, last) for each row of [ya, yb] in which the triangle
-// covers the pixel centres [first, last] of [xa, xb]: bands of rows
-// classified by their corners, then each row's span exactly.
+// covers the pixel centres [first, last] of [xa, xb]: a narrow triangle's
+// rows pixel by pixel; a wider one's bands of rows classified by their
+// corners, then each row's span exactly.
 template <class Span>
 [[gnu::always_inline]] inline void forEachSpan(const SetupTriangle& t, int xa, int xb, int ya, int yb, Span&& span) {
+  if (xb - xa < kNarrowColumns) {
+    forEachNarrowSpan(t, xa, xb, ya, yb, span);
+    return;
+  }
   // A small triangle is one band: classifying it would cost more than the
   // divisions it could save, so all three edges are tested in its rows.
   const bool small = yb - ya < kBandRows && xb - xa < kBandRows;
