@@ -34,9 +34,6 @@ constexpr uint32_t kVerticesPerBlock = 64;
 constexpr uint32_t kTrianglesPerChunk = 4096;
 // A chunk's store of clipped vertices' varyings is indexed below kClippedVertex.
 static_assert(uint64_t(kTrianglesPerChunk) * kMaxPolygonVertices * kMaxVaryings < kClippedVertex);
-// How many binned triangles ahead a tile prefetches.
-constexpr uint32_t kPrefetchAhead = 4;
-
 // One chunk of a draw's triangles through stages 2 to 4.
 struct Chunk {
   uint32_t firstTriangle = 0, triangleCount = 0;
@@ -427,9 +424,16 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
     // A draw that may write color in another way comes after the colors of
     // the triangles recorded before it.
     if (!visibleOnly && (w.call.fragmentShader || w.call.runShader)) visibility.shade(fb);
+    const bool depthOnly = !traced && !config.referencePath && drawsDepthOnly(w.call, fb);
     for (size_t c = 0; c < w.chunkCount; ++c) {
       const Chunk& chunk = w.chunks[c];
       const uint32_t end = chunk.bins.offsets[size_t(tile) + 1];
+      if (depthOnly) {
+        const uint32_t begin = chunk.bins.offsets[size_t(tile)];
+        rasterizeDepthOnlyBin(w.exec, chunk.triangles, {chunk.bins.entries.data() + begin, end - begin}, rect, fb,
+                              stats);
+        continue;
+      }
       for (uint32_t e = chunk.bins.offsets[size_t(tile)]; e < end; ++e) {
         // The triangles of a tile are scattered through the chunk: fetch the
         // next ones while this one is drawn (measured: README, Performance).

@@ -18,15 +18,6 @@ void coveredPixelRange(int64_t lo, int64_t hi, int32_t& first, int32_t& last) {
   last = int32_t(floorDiv(hi - half, kSubpixelScale));
 }
 
-// Top-left rule for an edge from `from` to `to` of a triangle whose edge
-// functions are positive inside, image coordinates (y down): a top edge is
-// horizontal with the triangle below it, which here means it runs towards +x;
-// a left edge runs upwards (towards -y).
-bool isTopLeft(const SnappedVertex& from, const SnappedVertex& to) {
-  const int64_t dx = to.x - from.x, dy = to.y - from.y;
-  return dy < 0 || (dy == 0 && dx > 0);
-}
-
 }  // namespace
 
 SetupContext makeSetupContext(const RenderState& state, int varyingCount, int fbWidth, int fbHeight) {
@@ -54,55 +45,6 @@ double minimumResolvableDepthDifference(float maxDepth) {
 
 SnappedVertex snapToFixedPoint(const WindowVertex& w) {
   return SnappedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), &w};
-}
-
-EdgeFunctions edgeFunctions(const PackedTriangle& p) {
-  // Edge i runs from vertex i+1 to vertex i+2:
-  // E(q) = (x1 - x0)(q_y - y0) - (y1 - y0)(q_x - x0), with the sample point
-  // q = (S x + S/2, S y + S/2) of pixel (x, y) expanded into steps and offset.
-  constexpr int64_t S = kSubpixelScale, half = kSubpixelScale / 2;
-  EdgeFunctions e;
-  for (int i = 0; i < 3; ++i) {
-    const SnappedVertex from{p.x[(i + 1) % 3], p.y[(i + 1) % 3], nullptr};
-    const SnappedVertex to{p.x[(i + 2) % 3], p.y[(i + 2) % 3], nullptr};
-    const int64_t dx = to.x - from.x, dy = to.y - from.y;
-    e.stepX[i] = -dy * S;
-    e.stepY[i] = dx * S;
-    e.offset[i] = dx * (half - from.y) - dy * (half - from.x);
-    e.bias[i] = isTopLeft(from, to) ? 0 : 1;
-  }
-  return e;
-}
-
-SetupTriangle unpack(const PackedTriangle& p, const VaryingSetup* varyingSetup) {
-  constexpr int64_t S = kSubpixelScale;
-  SetupTriangle t;
-  const EdgeFunctions e = edgeFunctions(p);
-  for (int i = 0; i < 3; ++i) {
-    t.stepX[i] = e.stepX[i];
-    t.stepY[i] = e.stepY[i];
-    t.offset[i] = e.offset[i];
-    t.bias[i] = e.bias[i];
-  }
-  t.area2 = (int64_t(p.x[1]) - p.x[0]) * (int64_t(p.y[2]) - p.y[0]) -
-            (int64_t(p.y[1]) - p.y[0]) * (int64_t(p.x[2]) - p.x[0]);
-  t.invArea2 = 1.0 / double(t.area2);
-  t.minX = p.minX;
-  t.minY = p.minY;
-  t.maxX = p.maxX;
-  t.maxY = p.maxY;
-  t.depthAtV0 = p.depthAtV0;
-  t.dDepthDx = p.dDepthDx;
-  t.dDepthDy = p.dDepthDy;
-  t.x0 = double(p.x[0]) / S;
-  t.y0 = double(p.y[0]) / S;
-  for (int i = 0; i < 3; ++i) {
-    t.invW[i] = varyingSetup ? varyingSetup->invW[i] : 1.0f;
-    t.varyingSource[i] = varyingSetup ? varyingSetup->varyingSource[i] : 0;
-  }
-  t.primitiveId = p.primitiveId;
-  t.frontFacing = p.frontFacing;
-  return t;
 }
 
 SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const SnappedVertex& b,

@@ -83,12 +83,15 @@ struct EdgeFunctions {
   int64_t stepX[3], stepY[3], offset[3];
   int32_t bias[3];
 };
-EdgeFunctions edgeFunctions(const PackedTriangle& packed);
+[[gnu::always_inline]] inline EdgeFunctions edgeFunctions(const PackedTriangle& packed);
 
 // The edge functions, bias and depth plane origin rebuilt from the vertices,
 // exactly as setup computes them; with the triangle's varying setup, or
 // null for a draw without varyings (whose invW and sources nothing reads).
-SetupTriangle unpack(const PackedTriangle& packed, const VaryingSetup* varyingSetup);
+// Inline (defined below), as the tile loops' clones need it: a depth-only
+// draw's triangles are unpacked by the loop that draws them, which then
+// drops what they do not read (1/area2's division among it).
+[[gnu::always_inline]] inline SetupTriangle unpack(const PackedTriangle& packed, const VaryingSetup* varyingSetup);
 
 struct SetupContext {
   ClipContext clip;
@@ -124,5 +127,63 @@ SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const
 // primitive whose largest depth is maxDepth (GL 4.5 §14.6.5): 2^(e - 23)
 // where e is the exponent of maxDepth.
 double minimumResolvableDepthDifference(float maxDepth);
+
+// Top-left rule for an edge from `from` to `to` of a triangle whose edge
+// functions are positive inside, image coordinates (y down): a top edge is
+// horizontal with the triangle below it, which here means it runs towards +x;
+// a left edge runs upwards (towards -y).
+[[gnu::always_inline]] inline bool isTopLeft(const SnappedVertex& from, const SnappedVertex& to) {
+  const int64_t dx = to.x - from.x, dy = to.y - from.y;
+  return dy < 0 || (dy == 0 && dx > 0);
+}
+
+EdgeFunctions edgeFunctions(const PackedTriangle& p) {
+  // Edge i runs from vertex i+1 to vertex i+2:
+  // E(q) = (x1 - x0)(q_y - y0) - (y1 - y0)(q_x - x0), with the sample point
+  // q = (S x + S/2, S y + S/2) of pixel (x, y) expanded into steps and offset.
+  constexpr int64_t S = kSubpixelScale, half = kSubpixelScale / 2;
+  EdgeFunctions e;
+  for (int i = 0; i < 3; ++i) {
+    const SnappedVertex from{p.x[(i + 1) % 3], p.y[(i + 1) % 3], nullptr};
+    const SnappedVertex to{p.x[(i + 2) % 3], p.y[(i + 2) % 3], nullptr};
+    const int64_t dx = to.x - from.x, dy = to.y - from.y;
+    e.stepX[i] = -dy * S;
+    e.stepY[i] = dx * S;
+    e.offset[i] = dx * (half - from.y) - dy * (half - from.x);
+    e.bias[i] = isTopLeft(from, to) ? 0 : 1;
+  }
+  return e;
+}
+
+SetupTriangle unpack(const PackedTriangle& p, const VaryingSetup* varyingSetup) {
+  constexpr int64_t S = kSubpixelScale;
+  SetupTriangle t;
+  const EdgeFunctions e = edgeFunctions(p);
+  for (int i = 0; i < 3; ++i) {
+    t.stepX[i] = e.stepX[i];
+    t.stepY[i] = e.stepY[i];
+    t.offset[i] = e.offset[i];
+    t.bias[i] = e.bias[i];
+  }
+  t.area2 = (int64_t(p.x[1]) - p.x[0]) * (int64_t(p.y[2]) - p.y[0]) -
+            (int64_t(p.y[1]) - p.y[0]) * (int64_t(p.x[2]) - p.x[0]);
+  t.invArea2 = 1.0 / double(t.area2);
+  t.minX = p.minX;
+  t.minY = p.minY;
+  t.maxX = p.maxX;
+  t.maxY = p.maxY;
+  t.depthAtV0 = p.depthAtV0;
+  t.dDepthDx = p.dDepthDx;
+  t.dDepthDy = p.dDepthDy;
+  t.x0 = double(p.x[0]) / S;
+  t.y0 = double(p.y[0]) / S;
+  for (int i = 0; i < 3; ++i) {
+    t.invW[i] = varyingSetup ? varyingSetup->invW[i] : 1.0f;
+    t.varyingSource[i] = varyingSetup ? varyingSetup->varyingSource[i] : 0;
+  }
+  t.primitiveId = p.primitiveId;
+  t.frontFacing = p.frontFacing;
+  return t;
+}
 
 }  // namespace sl::raster

@@ -165,20 +165,48 @@ template <CompareFunc Func, bool WriteDepth>
   return passed;
 }
 
-// A depth-only triangle's fragments in a tile, the span loop inlined into
-// the row walk: one call through the clones' dispatch per triangle rather
-// than per row (the spheres' light pass draws 1M triangles of 2.5
-// fragments each).
+// A depth-only triangle's fragments in the part [xa, xb] x [ya, yb] of a
+// tile, the span loop inlined into the row walk; the counts are added to
+// `covered` and `passed`.
 template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES
-void depthOnlyTriangle(const DrawExecution& draw, const SetupTriangle& t, int xa, int xb, int ya, int yb,
-                       Framebuffer& fb, RasterStats& stats) {
-  uint64_t covered = 0, passed = 0;
+[[gnu::always_inline]] inline void depthOnlyFragments(const DrawExecution& draw, const SetupTriangle& t, int xa, int xb,
+                                                      int ya, int yb, Framebuffer& fb, uint64_t& covered,
+                                                      uint64_t& passed) {
   float* depth = fb.depth().data();
   forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
     covered += uint64_t(last - first + 1);
     passed += depthOnlySpan<Func, WriteDepth>(draw, t, first, last, y, depth + fb.pixelIndex(0, y));
   });
+}
+
+// One depth-only triangle in a tile, for rasterizeTriangle (the traced tile).
+template <CompareFunc Func, bool WriteDepth>
+SL_SIMD_CLONES
+void depthOnlyTriangle(const DrawExecution& draw, const SetupTriangle& t, int xa, int xb, int ya, int yb,
+                       Framebuffer& fb, RasterStats& stats) {
+  uint64_t covered = 0, passed = 0;
+  depthOnlyFragments<Func, WriteDepth>(draw, t, xa, xb, ya, yb, fb, covered, passed);
+  stats.fragmentsCovered += covered;
+  stats.fragmentsPassed += passed;
+}
+
+// A depth-only draw's bin in a tile: each triangle unpacked and drawn in one
+// cloned call for the whole bin, rather than three calls per triangle (the
+// spheres' light pass draws 1M triangles of 2.5 fragments each).
+template <CompareFunc Func, bool WriteDepth>
+SL_SIMD_CLONES
+void depthOnlyBin(const DrawExecution& draw, const PackedTriangle* triangles, const uint32_t* entries, size_t count,
+                  const TileRect& tile, Framebuffer& fb, RasterStats& stats) {
+  uint64_t covered = 0, passed = 0;
+  for (size_t e = 0; e < count; ++e) {
+    // The triangles of a tile are scattered through the chunk: fetch the
+    // next ones while this one is drawn (measured: README, Performance).
+    if (e + kPrefetchAhead < count) __builtin_prefetch(&triangles[entries[e + kPrefetchAhead]]);
+    const SetupTriangle t = unpack(triangles[entries[e]], nullptr);
+    const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
+    const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
+    depthOnlyFragments<Func, WriteDepth>(draw, t, xa, xb, ya, yb, fb, covered, passed);
+  }
   stats.fragmentsCovered += covered;
   stats.fragmentsPassed += passed;
 }
@@ -430,6 +458,12 @@ template <CompareFunc Func, bool WriteDepth>
 struct DepthOnlyLoop {
   static constexpr DepthOnlyTriangleFn fn = depthOnlyTriangle<Func, WriteDepth>;
 };
+using DepthOnlyBinFn = void (*)(const DrawExecution&, const PackedTriangle*, const uint32_t*, size_t, const TileRect&,
+                               Framebuffer&, RasterStats&);
+template <CompareFunc Func, bool WriteDepth>
+struct DepthOnlyBinLoop {
+  static constexpr DepthOnlyBinFn fn = depthOnlyBin<Func, WriteDepth>;
+};
 template <CompareFunc Func, bool WriteDepth>
 struct EarlyDepthLoop {
   static constexpr EarlyDepthSpanFn fn = earlyDepthSpan<Func, WriteDepth>;
@@ -440,18 +474,36 @@ struct VisibilityLoop {
 };
 }  // namespace
 
+namespace {
+// (A run shader cannot discard: Rasterizer::draw refuses it.)
+bool runsShaderOf(const DrawCall& call, const Framebuffer& fb) {
+  return (call.fragmentShader || call.runShader) && (call.shaderMayDiscard || fb.colorTargetCount() > 0);
+}
+}  // namespace
+
+bool drawsDepthOnly(const DrawCall& call, const Framebuffer& fb) {
+  return !runsShaderOf(call, fb) && !(call.state.stencil.enabled && fb.hasStencil()) && call.state.depth.testEnabled &&
+         fb.hasDepth();
+}
+
+void rasterizeDepthOnlyBin(const DrawExecution& draw, std::span<const PackedTriangle> triangles,
+                           std::span<const uint32_t> entries, const TileRect& tile, Framebuffer& fb,
+                           RasterStats& stats) {
+  const DepthState& depth = draw.call->state.depth;
+  spanLoopFor<DepthOnlyBinLoop>(depth.func, depth.writeMask)(draw, triangles.data(), entries.data(), entries.size(),
+                                                             tile, fb, stats);
+}
+
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats, const VisibilityRecord* record,
                        TileDepthBounds* depthBounds) {
   const DrawCall& call = *draw.call;
-  // (A run shader cannot discard: Rasterizer::draw refuses it.)
-  const bool runsShader =
-      (call.fragmentShader || call.runShader) && (call.shaderMayDiscard || fb.colorTargetCount() > 0);
+  const bool runsShader = runsShaderOf(call, fb);
   const bool stencilOn = call.state.stencil.enabled && fb.hasStencil();
   const bool depthOn = call.state.depth.testEnabled && fb.hasDepth();
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
-  if (!runsShader && !stencilOn && depthOn) {
+  if (drawsDepthOnly(call, fb)) {
     spanLoopFor<DepthOnlyLoop>(call.state.depth.func, call.state.depth.writeMask)(draw, t, xa, xb, ya, yb, fb, stats);
     return;
   }

@@ -8,7 +8,9 @@
 // Each covered pixel then goes through stage6 (per-fragment operations).
 #pragma once
 
+#include <cstddef>
 #include <limits>
+#include <span>
 
 #include "raster/stage3_setup.h"
 
@@ -73,6 +75,19 @@ class TileDepthBounds {
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats,
                        const VisibilityRecord* record = nullptr, TileDepthBounds* depthBounds = nullptr);
+
+// How many binned triangles ahead a tile's loop prefetches.
+constexpr size_t kPrefetchAhead = 4;
+
+// Whether a draw takes rasterizeTriangle's depth-only loop: no shader to
+// run, no stencil test, the depth test on (the shadow maps' light passes).
+bool drawsDepthOnly(const DrawCall& call, const Framebuffer& fb);
+
+// That loop over a tile's bin of one chunk of a depth-only draw: each
+// triangles[entries[k]], in order, drawn as rasterizeTriangle draws it.
+void rasterizeDepthOnlyBin(const DrawExecution& draw, std::span<const PackedTriangle> triangles,
+                           std::span<const uint32_t> entries, const TileRect& tile, Framebuffer& fb,
+                           RasterStats& stats);
 
 // Visible-only shading. An opaque shaded draw (a shader that cannot
 // discard, no blending, every color channel written, no stencil test) leaves
