@@ -1,6 +1,8 @@
 #include "raster/stage5_coverage.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 
 #include "raster/simd_dispatch.h"
 #include "raster/stage5_spans.h"
@@ -165,13 +167,42 @@ template <CompareFunc Func, bool WriteDepth>
   return passed;
 }
 
+// A narrow depth-only triangle's rows, each as one vector of
+// kNarrowColumns lanes from `start` (narrowWindowStart): no loop over a
+// row's one to four fragments, whose varying count the branch predictor
+// kept missing. Lanes outside the triangle store back the depth they read.
+template <CompareFunc Func, bool WriteDepth>
+[[gnu::always_inline]] inline void depthOnlyNarrowRows(const DrawExecution& draw, const SetupTriangle& t, int start,
+                                                       int xa, int xb, int ya, int yb, Framebuffer& fb,
+                                                       uint64_t& covered, uint64_t& passed) {
+  float* depth = fb.depth().data();
+  forEachNarrowRow(t, start, xa, xb, ya, yb, [&](int y, unsigned inside) {
+    float* window = depth + fb.pixelIndex(start, y);
+    DepthLanes stored;
+    std::memcpy(&stored, window, sizeof stored);
+    const DepthLanes incoming = depthsInRow(draw, t, rowDepth(t, y), start);
+    const LaneMask pass = compareLanes<Func>(incoming, stored) & laneMask(inside);
+    if constexpr (WriteDepth) {
+      const DepthLanes result = pass ? incoming : stored;
+      std::memcpy(window, &result, sizeof result);
+    }
+    covered += uint32_t(std::popcount(inside));
+    passed += setLanes(pass);
+  });
+}
+
 // A depth-only triangle's fragments in the part [xa, xb] x [ya, yb] of a
 // tile, the span loop inlined into the row walk; the counts are added to
 // `covered` and `passed`.
 template <CompareFunc Func, bool WriteDepth>
-[[gnu::always_inline]] inline void depthOnlyFragments(const DrawExecution& draw, const SetupTriangle& t, int xa, int xb,
-                                                      int ya, int yb, Framebuffer& fb, uint64_t& covered,
-                                                      uint64_t& passed) {
+[[gnu::always_inline]] inline void depthOnlyFragments(const DrawExecution& draw, const SetupTriangle& t,
+                                                      const TileRect& tile, int xa, int xb, int ya, int yb,
+                                                      Framebuffer& fb, uint64_t& covered, uint64_t& passed) {
+  const int start = narrowWindowStart(xa, tile);
+  if (xb - xa < kNarrowColumns && start >= 0) {
+    depthOnlyNarrowRows<Func, WriteDepth>(draw, t, start, xa, xb, ya, yb, fb, covered, passed);
+    return;
+  }
   float* depth = fb.depth().data();
   forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
     covered += uint64_t(last - first + 1);
@@ -182,10 +213,10 @@ template <CompareFunc Func, bool WriteDepth>
 // One depth-only triangle in a tile, for rasterizeTriangle (the traced tile).
 template <CompareFunc Func, bool WriteDepth>
 SL_SIMD_CLONES
-void depthOnlyTriangle(const DrawExecution& draw, const SetupTriangle& t, int xa, int xb, int ya, int yb,
-                       Framebuffer& fb, RasterStats& stats) {
+void depthOnlyTriangle(const DrawExecution& draw, const SetupTriangle& t, const TileRect& tile, int xa, int xb, int ya,
+                       int yb, Framebuffer& fb, RasterStats& stats) {
   uint64_t covered = 0, passed = 0;
-  depthOnlyFragments<Func, WriteDepth>(draw, t, xa, xb, ya, yb, fb, covered, passed);
+  depthOnlyFragments<Func, WriteDepth>(draw, t, tile, xa, xb, ya, yb, fb, covered, passed);
   stats.fragmentsCovered += covered;
   stats.fragmentsPassed += passed;
 }
@@ -205,7 +236,7 @@ void depthOnlyBin(const DrawExecution& draw, const PackedTriangle* triangles, co
     const SetupTriangle t = unpack(triangles[entries[e]], nullptr);
     const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
     const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
-    depthOnlyFragments<Func, WriteDepth>(draw, t, xa, xb, ya, yb, fb, covered, passed);
+    depthOnlyFragments<Func, WriteDepth>(draw, t, tile, xa, xb, ya, yb, fb, covered, passed);
   }
   stats.fragmentsCovered += covered;
   stats.fragmentsPassed += passed;
@@ -451,8 +482,8 @@ void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const Triangl
   }
 }
 
-using DepthOnlyTriangleFn = void (*)(const DrawExecution&, const SetupTriangle&, int, int, int, int, Framebuffer&,
-                                     RasterStats&);
+using DepthOnlyTriangleFn = void (*)(const DrawExecution&, const SetupTriangle&, const TileRect&, int, int, int, int,
+                                     Framebuffer&, RasterStats&);
 
 template <CompareFunc Func, bool WriteDepth>
 struct DepthOnlyLoop {
@@ -504,7 +535,8 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
   if (drawsDepthOnly(call, fb)) {
-    spanLoopFor<DepthOnlyLoop>(call.state.depth.func, call.state.depth.writeMask)(draw, t, xa, xb, ya, yb, fb, stats);
+    spanLoopFor<DepthOnlyLoop>(call.state.depth.func, call.state.depth.writeMask)(draw, t, tile, xa, xb, ya, yb, fb,
+                                                                                  stats);
     return;
   }
   // A shader-less stencil pass whose face always passes the stencil test

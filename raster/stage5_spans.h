@@ -127,15 +127,16 @@ struct EdgeWalk {
 // than 4 (88 ms).
 constexpr int kNarrowColumns = 4;
 
-// Calls span(y, first, last) for each row of [ya, yb] of a triangle at most
-// kNarrowColumns wide within [xa, xb]. A triangle's covered centres in a row
-// are contiguous (it is convex), so the row's mask gives its span.
-template <class Span>
-[[gnu::always_inline]] inline void forEachNarrowSpan(const SetupTriangle& t, int xa, int xb, int ya, int yb,
-                                                     Span&& span) {
+// Calls row(y, inside) for each row of [ya, yb] of a triangle at most
+// kNarrowColumns wide within [xa, xb], where bit k of `inside` says whether
+// the triangle covers the centre of column start + k, for a window of
+// columns [start, start + kNarrowColumns) that holds [xa, xb].
+template <class Row>
+[[gnu::always_inline]] inline void forEachNarrowRow(const SetupTriangle& t, int start, int xa, int xb, int ya, int yb,
+                                                    Row&& row) {
   int64_t rowStart[3];
-  for (int i = 0; i < 3; ++i) rowStart[i] = biasedEdge(t, i, xa, ya);
-  const unsigned columns = (1u << (xb - xa + 1)) - 1;
+  for (int i = 0; i < 3; ++i) rowStart[i] = biasedEdge(t, i, start, ya);
+  const unsigned columns = ((1u << (xb - xa + 1)) - 1) << (xa - start);
   for (int y = ya; y <= yb; ++y) {
     unsigned inside = 0;
     for (int k = 0; k < kNarrowColumns; ++k) {
@@ -143,10 +144,81 @@ template <class Span>
                               (rowStart[2] + t.stepX[2] * k);
       inside |= unsigned(anyEdge >= 0) << k;
     }
-    inside &= columns;
-    if (inside) span(y, xa + std::countr_zero(inside), xa + (31 - std::countl_zero(inside)));
+    row(y, inside & columns);
     for (int i = 0; i < 3; ++i) rowStart[i] += t.stepY[i];
   }
+}
+
+// The same rows as spans. A triangle's covered centres in a row are
+// contiguous (it is convex), so the row's mask gives its span.
+template <class Span>
+[[gnu::always_inline]] inline void forEachNarrowSpan(const SetupTriangle& t, int xa, int xb, int ya, int yb,
+                                                     Span&& span) {
+  forEachNarrowRow(t, xa, xa, xb, ya, yb, [&](int y, unsigned inside) {
+    if (inside) span(y, xa + std::countr_zero(inside), xa + (31 - std::countl_zero(inside)));
+  });
+}
+
+// The window of kNarrowColumns columns that a narrow triangle's rows are
+// tested in as vectors: from xa, or nearer the tile's left edge where the
+// tile ends first, so that it stays within the tile (whose pixels are this
+// worker's alone). -1 when the tile is narrower than the window (the last
+// column of tiles of a framebuffer may be).
+[[gnu::always_inline]] inline int narrowWindowStart(int xa, const TileRect& tile) {
+  if (tile.x1 - tile.x0 < kNarrowColumns) return -1;
+  return std::min(xa, tile.x1 - kNarrowColumns);
+}
+
+// A narrow row's lanes, column start + k in lane k.
+using DepthLanes = float __attribute__((vector_size(4 * kNarrowColumns)));
+using LaneMask = int32_t __attribute__((vector_size(4 * kNarrowColumns)));
+static_assert(kNarrowColumns == 4, "the lane constants below list four lanes");
+
+// Lane k all ones where bit k of `bits` is set.
+[[gnu::always_inline]] inline LaneMask laneMask(unsigned bits) {
+  const LaneMask bit = {1, 2, 4, 8};
+  return ((LaneMask{} + int32_t(bits)) & bit) != 0;
+}
+
+// How many lanes of a mask are set.
+[[gnu::always_inline]] inline uint32_t setLanes(LaneMask mask) {
+  return uint32_t(-(mask[0] + mask[1] + mask[2] + mask[3]));
+}
+
+// std::clamp lane by lane: lo where v < lo, else hi where hi < v, else v.
+[[gnu::always_inline]] inline DepthLanes clampLanes(DepthLanes v, DepthLanes lo, DepthLanes hi) {
+  const DepthLanes belowHi = hi < v ? hi : v;
+  return v < lo ? lo : belowHi;
+}
+
+// depthInRow at the columns start + k, lane by lane the same IEEE operations
+// in the same order (clampDepth's clamps as selects that keep a NaN, as
+// std::clamp does).
+[[gnu::always_inline]] inline DepthLanes depthsInRow(const DrawExecution& draw, const SetupTriangle& t, double row,
+                                                     int start) {
+  using Doubles = double __attribute__((vector_size(8 * kNarrowColumns)));
+  const double x = start;
+  const Doubles columns = {x, x + 1.0, x + 2.0, x + 3.0};  // exact
+  const Doubles plane = row + t.dDepthDx * ((columns + double(kPixelCenterOffset)) - t.x0);
+  const DepthLanes depth = __builtin_convertvector(plane, DepthLanes);
+  const DepthLanes clamped = clampLanes(depth, DepthLanes{} + draw.depthClampMin, DepthLanes{} + draw.depthClampMax);
+  return clampLanes(clamped, DepthLanes{}, DepthLanes{} + 1.0f);
+}
+
+// compare() lane by lane.
+template <CompareFunc Func>
+[[gnu::always_inline]] inline LaneMask compareLanes(DepthLanes incoming, DepthLanes stored) {
+  switch (Func) {
+    case CompareFunc::Never: return LaneMask{};
+    case CompareFunc::Less: return incoming < stored;
+    case CompareFunc::Equal: return incoming == stored;
+    case CompareFunc::LessEqual: return incoming <= stored;
+    case CompareFunc::Greater: return incoming > stored;
+    case CompareFunc::NotEqual: return incoming != stored;
+    case CompareFunc::GreaterEqual: return incoming >= stored;
+    case CompareFunc::Always: break;
+  }
+  return LaneMask{} - 1;
 }
 
 // Calls span(y, first, last) for each row of [ya, yb] in which the triangle

@@ -175,5 +175,37 @@ TEST(OffsetEnable, NaNOffsetMeansNoOffset) {
   }
 }
 
+
+// ---------------------------------------------------------------------------
+// The offset depth is clamped to [0, 1] before the test and the write
+// (ARB_depth_buffer_float's DEPTH_COMPONENT32F), in every span loop: here
+// the depth-only loop (no color target, no shader, no stencil test), with
+// strips one to five columns wide, which it takes as narrow windows, and
+// wider ones, which it takes as spans.
+// ---------------------------------------------------------------------------
+
+TEST(OffsetClamp, DepthOnlyStripsOfEveryWidthClampToZeroAndOne) {
+  constexpr int kStripsW = 60, kStripsH = 12;
+  std::vector<glm::vec4> clip;
+  const double zNdc = 0.5;  // window depth 0.75: r = 2^-24
+  for (int x = 0, width = 1; x < kStripsW; x += width, width = width % 9 + 1) {
+    const double x1 = std::min(x + width, kStripsW);
+    for (auto [px, py] : {std::pair<double, double>{x, 0}, {x, kStripsH}, {x1, kStripsH}, {x, 0}, {x1, kStripsH},
+                          {x1, 0}})
+      clip.push_back(clipFromImage(px, py, zNdc, kStripsW, kStripsH));
+  }
+  for (const auto& [units, expected] : {std::pair{float(1 << 23), 1.0f}, {-float(1 << 24), 0.0f}}) {
+    Rasterizer rast;
+    Framebuffer fb = makeFramebuffer(kStripsW, kStripsH, 0);
+    clearAll(rast, fb, glm::vec4(0.0f), 0.5f);
+    RenderState s = depthRecordingState();
+    s.polygonOffset = {true, 0.0f, units};  // 0.75 + units * 2^-24: 1.25 or -0.25
+    drawTriangles(rast, fb, s, clip);
+    for (int y = 0; y < kStripsH; ++y)
+      for (int x = 0; x < kStripsW; ++x)
+        ASSERT_EQ(depthAt(fb, x, y), expected) << "units " << units << ", pixel " << x << "," << y;
+  }
+}
+
 }  // namespace
 }  // namespace sl::raster::test
