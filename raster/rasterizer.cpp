@@ -333,14 +333,13 @@ class TileVisibility {
  public:
   explicit TileVisibility(const TileRect& rect) : rect_(rect), width_(rect.x1 - rect.x0) {}
 
-  // Out of line: inlined, it slowed the tile loop of every other pass
-  // (the box field's depth pass by 3 %).
-  [[gnu::noinline]] void test(const DrawWork& work, const Chunk& chunk, uint32_t index, const SetupTriangle& t,
-                              Framebuffer& fb, RasterStats& stats) {
+  // Tests the triangles of a tile's bin of one chunk and records them.
+  void testBin(const DrawWork& work, const Chunk& chunk, std::span<const uint32_t> entries, Framebuffer& fb,
+               RasterStats& stats) {
     if (winners_.empty()) winners_.assign(size_t(width_) * size_t(rect_.y1 - rect_.y0), kNone);
     const VisibilityRecord record{winners_.data(), int32_t(triangles_.size())};
-    rasterizeTriangle(work.exec, t, {}, rect_, fb, stats, &record);
-    triangles_.push_back({&work, &chunk, index});
+    testVisibilityBin(work.exec, chunk.triangles, entries, rect_, fb, stats, record);
+    for (const uint32_t index : entries) triangles_.push_back({&work, &chunk, index});
   }
 
   // Shades each recorded triangle's pixels, in the order the triangles came
@@ -428,10 +427,14 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
     for (size_t c = 0; c < w.chunkCount; ++c) {
       const Chunk& chunk = w.chunks[c];
       const uint32_t end = chunk.bins.offsets[size_t(tile) + 1];
+      const std::span<const uint32_t> bin(chunk.bins.entries.data() + chunk.bins.offsets[size_t(tile)],
+                                          chunk.bins.entries.data() + end);
       if (depthOnly) {
-        const uint32_t begin = chunk.bins.offsets[size_t(tile)];
-        rasterizeDepthOnlyBin(w.exec, chunk.triangles, {chunk.bins.entries.data() + begin, end - begin}, rect, fb,
-                              stats);
+        rasterizeDepthOnlyBin(w.exec, chunk.triangles, bin, rect, fb, stats);
+        continue;
+      }
+      if (visibleOnly) {
+        visibility.testBin(w, chunk, bin, fb, stats);
         continue;
       }
       for (uint32_t e = chunk.bins.offsets[size_t(tile)]; e < end; ++e) {
@@ -444,10 +447,6 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
         }
         const uint32_t index = chunk.bins.entries[e];
         const SetupTriangle t = unpackTriangle(chunk, index);
-        if (visibleOnly) {
-          visibility.test(w, chunk, index, t, fb, stats);
-          continue;
-        }
         const TriangleVaryings varyings = varyingsOf(w, chunk, t);
         const PixelSnapshot before = traced ? snapshot(fb, px, py) : PixelSnapshot{};
         if (config.referencePath) {

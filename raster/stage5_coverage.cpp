@@ -312,9 +312,9 @@ using EarlyDepthSpanFn = int (*)(const DrawExecution&, const SetupTriangle&, int
 // early depth test and depth write of earlyDepthSpan, recording `id` where a
 // fragment passes instead of keeping it. Branch-free, like depthOnlySpan.
 template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES
-uint32_t visibilitySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
-                        int32_t* winnerAtFirst, int32_t id) {
+[[gnu::always_inline]] inline uint32_t visibilityFragments(const DrawExecution& draw, const SetupTriangle& t, int first,
+                                                           int last, int y, float* depthRow, int32_t* winnerAtFirst,
+                                                           int32_t id) {
   const double row = rowDepth(t, y);
   uint32_t passed = 0;
   for (int x = first; x <= last; ++x) {
@@ -326,6 +326,68 @@ uint32_t visibilitySpan(const DrawExecution& draw, const SetupTriangle& t, int f
     passed += pass;
   }
   return passed;
+}
+
+// The same for one span, for rasterizeTriangle (the traced tile).
+template <CompareFunc Func, bool WriteDepth>
+SL_SIMD_CLONES
+uint32_t visibilitySpan(const DrawExecution& draw, const SetupTriangle& t, int first, int last, int y, float* depthRow,
+                        int32_t* winnerAtFirst, int32_t id) {
+  return visibilityFragments<Func, WriteDepth>(draw, t, first, last, y, depthRow, winnerAtFirst, id);
+}
+
+// The first pass over a tile's bin of one chunk: each triangle unpacked and
+// tested in one cloned call for the whole bin, as depthOnlyBin does it, its
+// id the record's plus its place in the bin. Without a depth test (Always,
+// no write) no depth row is read.
+template <CompareFunc Func, bool WriteDepth>
+SL_SIMD_CLONES
+void visibilityBin(const DrawExecution& draw, const PackedTriangle* triangles, const uint32_t* entries, size_t count,
+                   const TileRect& tile, Framebuffer& fb, RasterStats& stats, const VisibilityRecord& record) {
+  constexpr bool readsDepth = Func != CompareFunc::Always || WriteDepth;
+  const size_t tileWidth = size_t(tile.x1 - tile.x0);
+  uint64_t covered = 0, passed = 0;
+  for (size_t e = 0; e < count; ++e) {
+    if (e + kPrefetchAhead < count) __builtin_prefetch(&triangles[entries[e + kPrefetchAhead]]);
+    const SetupTriangle t = unpack(triangles[entries[e]], nullptr);
+    const int32_t id = record.id + int32_t(e);
+    const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
+    const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
+    const int start = narrowWindowStart(xa, tile);
+    if (xb - xa < kNarrowColumns && start >= 0) {
+      // As depthOnlyNarrowRows: each row one vector of kNarrowColumns lanes.
+      forEachNarrowRow(t, start, xa, xb, ya, yb, [&](int y, unsigned inside) {
+        LaneMask pass = laneMask(inside);
+        if constexpr (readsDepth) {
+          float* window = fb.depth().data() + fb.pixelIndex(start, y);
+          DepthLanes stored;
+          std::memcpy(&stored, window, sizeof stored);
+          const DepthLanes incoming = depthsInRow(draw, t, rowDepth(t, y), start);
+          pass &= compareLanes<Func>(incoming, stored);
+          if constexpr (WriteDepth) {
+            const DepthLanes result = pass ? incoming : stored;
+            std::memcpy(window, &result, sizeof result);
+          }
+        }
+        int32_t* winners = record.tileWinners + size_t(y - tile.y0) * tileWidth + size_t(start - tile.x0);
+        LaneMask winner;
+        std::memcpy(&winner, winners, sizeof winner);
+        winner = pass ? LaneMask{} + id : winner;
+        std::memcpy(winners, &winner, sizeof winner);
+        covered += uint32_t(std::popcount(inside));
+        passed += setLanes(pass);
+      });
+      continue;
+    }
+    forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
+      covered += uint64_t(last - first + 1);
+      float* depthRow = readsDepth ? fb.depth().data() + fb.pixelIndex(0, y) : nullptr;
+      int32_t* winnerAtFirst = record.tileWinners + size_t(y - tile.y0) * tileWidth + size_t(first - tile.x0);
+      passed += visibilityFragments<Func, WriteDepth>(draw, t, first, last, y, depthRow, winnerAtFirst, id);
+    });
+  }
+  stats.fragmentsCovered += covered;
+  stats.fragmentsPassed += passed;
 }
 
 using VisibilitySpanFn = uint32_t (*)(const DrawExecution&, const SetupTriangle&, int, int, int, float*, int32_t*,
@@ -503,6 +565,12 @@ template <CompareFunc Func, bool WriteDepth>
 struct VisibilityLoop {
   static constexpr VisibilitySpanFn fn = visibilitySpan<Func, WriteDepth>;
 };
+using VisibilityBinFn = void (*)(const DrawExecution&, const PackedTriangle*, const uint32_t*, size_t, const TileRect&,
+                                 Framebuffer&, RasterStats&, const VisibilityRecord&);
+template <CompareFunc Func, bool WriteDepth>
+struct VisibilityBinLoop {
+  static constexpr VisibilityBinFn fn = visibilityBin<Func, WriteDepth>;
+};
 }  // namespace
 
 namespace {
@@ -523,6 +591,16 @@ void rasterizeDepthOnlyBin(const DrawExecution& draw, std::span<const PackedTria
   const DepthState& depth = draw.call->state.depth;
   spanLoopFor<DepthOnlyBinLoop>(depth.func, depth.writeMask)(draw, triangles.data(), entries.data(), entries.size(),
                                                              tile, fb, stats);
+}
+
+void testVisibilityBin(const DrawExecution& draw, std::span<const PackedTriangle> triangles,
+                       std::span<const uint32_t> entries, const TileRect& tile, Framebuffer& fb, RasterStats& stats,
+                       const VisibilityRecord& record) {
+  const DepthState& depth = draw.call->state.depth;
+  const bool depthOn = depth.testEnabled && fb.hasDepth();
+  const VisibilityBinFn test = depthOn ? spanLoopFor<VisibilityBinLoop>(depth.func, depth.writeMask)
+                                       : VisibilityBinLoop<CompareFunc::Always, false>::fn;
+  test(draw, triangles.data(), entries.data(), entries.size(), tile, fb, stats, record);
 }
 
 void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,

@@ -101,6 +101,13 @@ void rasterizeDepthOnlyBin(const DrawExecution& draw, std::span<const PackedTria
 // §17.3: early tests; the invocation count is not part of the result).
 bool shadesVisibleOnly(const DrawCall& call, const Framebuffer& fb);
 
+// The first pass over a tile's bin of one chunk of such a draw: each
+// triangles[entries[k]], in order, tested as rasterizeTriangle tests it with
+// a record, and recorded as record.id + k.
+void testVisibilityBin(const DrawExecution& draw, std::span<const PackedTriangle> triangles,
+                       std::span<const uint32_t> entries, const TileRect& tile, Framebuffer& fb, RasterStats& stats,
+                       const VisibilityRecord& record);
+
 // The second pass for one triangle: shades its fragments at the `count`
 // pixels (x[k], y[k]) it won and writes their colors.
 void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
