@@ -52,12 +52,32 @@ void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles
     }
   };
   // Count, prefix-sum, then fill in triangle order: a stable counting sort.
-  for (const PackedTriangle& t : triangles) forEachTile(t, [&](int tile) { ++bins.offsets[size_t(tile) + 1]; });
+  // The count notes each triangle whose bounds lie in one tile (most of a
+  // million small ones), so that the fill need not read it again.
+  constexpr uint32_t kSeveralTiles = ~0u;
+  bins.singleTile.resize(triangles.size());
+  for (uint32_t i = 0; i < triangles.size(); ++i) {
+    const PackedTriangle& t = triangles[i];
+    const int tx = grid.tileOf(t.minX), ty = grid.tileOf(t.minY);
+    const bool single = tx == grid.tileOf(t.maxX) && ty == grid.tileOf(t.maxY);
+    const uint32_t tile = uint32_t(ty * grid.tilesX + tx);
+    bins.singleTile[i] = single ? tile : kSeveralTiles;
+    if (single) {
+      ++bins.offsets[size_t(tile) + 1];
+    } else {
+      forEachTile(t, [&](int several) { ++bins.offsets[size_t(several) + 1]; });
+    }
+  }
   for (int i = 0; i < tiles; ++i) bins.offsets[size_t(i) + 1] += bins.offsets[size_t(i)];
   bins.entries.resize(bins.offsets.back());
   std::vector<uint32_t> cursor(bins.offsets.begin(), bins.offsets.end() - 1);
   for (uint32_t i = 0; i < triangles.size(); ++i) {
-    forEachTile(triangles[i], [&](int tile) { bins.entries[cursor[size_t(tile)]++] = i; });
+    const uint32_t tile = bins.singleTile[i];
+    if (tile != kSeveralTiles) {
+      bins.entries[cursor[tile]++] = i;
+    } else {
+      forEachTile(triangles[i], [&](int several) { bins.entries[cursor[size_t(several)]++] = i; });
+    }
   }
 }
 

@@ -38,6 +38,7 @@ TileGrid makeTileGrid(int width, int height, int tileSize);
 struct ChunkBins {
   std::vector<uint32_t> offsets;
   std::vector<uint32_t> entries;
+  std::vector<uint32_t> singleTile;  // binning's own: each triangle's tile, if its bounds lie in one
 };
 
 // byBounds: every tile of the bounds, none rejected (the reference path, and
