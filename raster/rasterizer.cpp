@@ -54,7 +54,6 @@ struct DrawWork {
   std::vector<uint32_t> outcodes;
   // Vertices inside every clip plane (outcode 0), divided, mapped to the
   // viewport and snapped once in stage 1; `windowFinite` as toWindow says.
-  std::vector<WindowVertex> windows;
   std::vector<SnappedVertex> snapped;
   std::vector<uint8_t> windowFinite;
   uint32_t triangleCount = 0;
@@ -249,7 +248,6 @@ void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vecto
     w.triangleCount = uint32_t(corners / 3);
     w.shaded.reset(w.call.vertexCount, w.exec.setup.clip.userPlanes != 0, w.call.varyingCount);
     w.outcodes.resize(w.call.vertexCount);
-    w.windows.resize(w.call.vertexCount);
     w.snapped.resize(w.call.vertexCount);
     w.windowFinite.resize(w.call.vertexCount);
     w.chunkCount = (w.triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
@@ -290,8 +288,9 @@ void shadeAllVertices(WorkerPool& pool, std::span<DrawWork> draws) {
       for (uint32_t k = 0; k < count; ++k) {
         const uint32_t i = first + k;
         w.outcodes[i] = vertexOutcode(w.exec.setup.clip, block[k]);
-        w.windowFinite[i] = w.outcodes[i] == 0 && toWindow(w.exec.setup.clip, block[k], w.windows[i]);
-        if (w.windowFinite[i]) w.snapped[i] = snapToFixedPoint(w.windows[i]);
+        WindowVertex window;
+        w.windowFinite[i] = w.outcodes[i] == 0 && toWindow(w.exec.setup.clip, block[k], window);
+        if (w.windowFinite[i]) w.snapped[i] = snapToFixedPoint(window);
         w.shaded.store(i, block[k]);
       }
     }

@@ -44,7 +44,7 @@ double minimumResolvableDepthDifference(float maxDepth) {
 }
 
 SnappedVertex snapToFixedPoint(const WindowVertex& w) {
-  return SnappedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), &w};
+  return SnappedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), w.depth, w.invW};
 }
 
 SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const SnappedVertex& b,
@@ -103,8 +103,8 @@ SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const
   const double x0 = double(v[0]->x) / S, y0 = double(v[0]->y) / S;
   const double ux = double(v[1]->x) / S - x0, uy = double(v[1]->y) / S - y0;
   const double wx = double(v[2]->x) / S - x0, wy = double(v[2]->y) / S - y0;
-  const double z0 = v[0]->window->depth;
-  const double uz = double(v[1]->window->depth) - z0, wz = double(v[2]->window->depth) - z0;
+  const double z0 = v[0]->depth;
+  const double uz = double(v[1]->depth) - z0, wz = double(v[2]->depth) - z0;
   const double det = ux * wy - uy * wx;
   const double dDepthDx = (uz * wy - uy * wz) / det;
   const double dDepthDy = (ux * wz - uz * wx) / det;
@@ -115,7 +115,7 @@ SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const
   // allows, and r for the largest depth of the primitive.
   if (ctx.polygonOffset.fillEnabled) {
     const double m = std::max(std::abs(dDepthDx), std::abs(dDepthDy));
-    const float maxDepth = std::max({v[0]->window->depth, v[1]->window->depth, v[2]->window->depth});
+    const float maxDepth = std::max({v[0]->depth, v[1]->depth, v[2]->depth});
     const double offset =
         m * ctx.polygonOffset.factor + minimumResolvableDepthDifference(maxDepth) * ctx.polygonOffset.units;
     // A NaN offset (NaN factor or units, or an infinite one times 0) is no
@@ -151,7 +151,7 @@ SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const
   if (varyingSetups) {
     VaryingSetup& interpolation = varyingSetups->emplace_back();
     for (int i = 0; i < 3; ++i) {
-      interpolation.invW[i] = v[i]->window->invW;
+      interpolation.invW[i] = v[i]->invW;
       interpolation.varyingSource[i] = source[i];
     }
   }

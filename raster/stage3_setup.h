@@ -107,10 +107,14 @@ enum class SetupResult { Emitted, Culled, Degenerate, Empty };
 
 // A window vertex snapped to fixed point, once, round to nearest: x and y
 // in 1/kSubpixelScale pixels. Positions are inside the guard band (stage2),
-// so they fit the budget asserted in conventions.h.
+// so they fit the budget asserted in conventions.h. With the window depth
+// and 1/w, all that setup reads of a vertex, in one place (reading them
+// through a pointer to the window vertex was a cache miss per vertex on a
+// million triangles).
 struct SnappedVertex {
   int64_t x = 0, y = 0;
-  const WindowVertex* window = nullptr;
+  float depth = 0;  // WindowVertex::depth
+  float invW = 1;   // WindowVertex::invW
 };
 SnappedVertex snapToFixedPoint(const WindowVertex& w);
 
@@ -144,8 +148,8 @@ EdgeFunctions edgeFunctions(const PackedTriangle& p) {
   constexpr int64_t S = kSubpixelScale, half = kSubpixelScale / 2;
   EdgeFunctions e;
   for (int i = 0; i < 3; ++i) {
-    const SnappedVertex from{p.x[(i + 1) % 3], p.y[(i + 1) % 3], nullptr};
-    const SnappedVertex to{p.x[(i + 2) % 3], p.y[(i + 2) % 3], nullptr};
+    const SnappedVertex from{p.x[(i + 1) % 3], p.y[(i + 1) % 3]};
+    const SnappedVertex to{p.x[(i + 2) % 3], p.y[(i + 2) % 3]};
     const int64_t dx = to.x - from.x, dy = to.y - from.y;
     e.stepX[i] = -dy * S;
     e.stepY[i] = dx * S;
