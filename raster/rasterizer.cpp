@@ -10,6 +10,7 @@
 #include "raster/stage3_setup.h"
 #include "raster/stage4_bin.h"
 #include "raster/stage5_coverage.h"
+#include "raster/stage5_wrapping_stencil.h"
 #include "raster/worker_pool.h"
 
 namespace sl::raster {
@@ -423,6 +424,7 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
     // the triangles recorded before it.
     if (!visibleOnly && (w.call.fragmentShader || w.call.runShader)) visibility.shade(fb);
     const bool depthOnly = !traced && !config.referencePath && drawsDepthOnly(w.call, fb);
+    const bool wrappingStencil = !traced && !config.referencePath && drawsWrappingStencil(w.call, fb);
     for (size_t c = 0; c < w.chunkCount; ++c) {
       const Chunk& chunk = w.chunks[c];
       const uint32_t end = chunk.bins.offsets[size_t(tile) + 1];
@@ -430,6 +432,10 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
                                           chunk.bins.entries.data() + end);
       if (depthOnly) {
         rasterizeDepthOnlyBin(w.exec, chunk.triangles, bin, rect, fb, stats);
+        continue;
+      }
+      if (wrappingStencil) {
+        rasterizeWrappingStencilBin(w.exec, chunk.triangles, bin, rect, &depthBounds, fb, stats);
         continue;
       }
       if (visibleOnly) {

@@ -573,15 +573,13 @@ struct VisibilityBinLoop {
 };
 }  // namespace
 
-namespace {
-// (A run shader cannot discard: Rasterizer::draw refuses it.)
-bool runsShaderOf(const DrawCall& call, const Framebuffer& fb) {
+bool runsShader(const DrawCall& call, const Framebuffer& fb) {
+  // (A run shader cannot discard: Rasterizer::draw refuses it.)
   return (call.fragmentShader || call.runShader) && (call.shaderMayDiscard || fb.colorTargetCount() > 0);
 }
-}  // namespace
 
 bool drawsDepthOnly(const DrawCall& call, const Framebuffer& fb) {
-  return !runsShaderOf(call, fb) && !(call.state.stencil.enabled && fb.hasStencil()) && call.state.depth.testEnabled &&
+  return !runsShader(call, fb) && !(call.state.stencil.enabled && fb.hasStencil()) && call.state.depth.testEnabled &&
          fb.hasDepth();
 }
 
@@ -607,7 +605,7 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
                        const TileRect& tile, Framebuffer& fb, RasterStats& stats, const VisibilityRecord* record,
                        TileDepthBounds* depthBounds) {
   const DrawCall& call = *draw.call;
-  const bool runsShader = runsShaderOf(call, fb);
+  const bool shaded = runsShader(call, fb);
   const bool stencilOn = call.state.stencil.enabled && fb.hasStencil();
   const bool depthOn = call.state.depth.testEnabled && fb.hasDepth();
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
@@ -619,8 +617,8 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   }
   // A shader-less stencil pass whose face always passes the stencil test
   // and wraps by constant steps (shadow volumes) takes its own loop.
-  if (!runsShader && stencilOn && depthOn && rasterizeWrappingStencil(draw, t, tile, depthBounds, fb, stats)) return;
-  const bool shadedEarly = runsShader && !call.shaderMayDiscard && fb.colorTargetCount() > 0 && !record;
+  if (!shaded && stencilOn && depthOn && rasterizeWrappingStencil(draw, t, tile, depthBounds, fb, stats)) return;
+  const bool shadedEarly = shaded && !call.shaderMayDiscard && fb.colorTargetCount() > 0 && !record;
   const VisibilitySpanFn visibility =
       !record ? nullptr
       : depthOn ? spanLoopFor<VisibilityLoop>(call.state.depth.func, call.state.depth.writeMask)
@@ -632,7 +630,7 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   ShadedBatch batch;
   auto span = [&](int y, int first, int last) {
     stats.fragmentsCovered += uint64_t(last - first + 1);
-    if (!runsShader && stencilOn) {
+    if (!shaded && stencilOn) {
       stencilSpan(draw, t, first, last, y, depthOn, fb, stats);
     } else if (visibility) {
       float* depthRow = depthOn ? fb.depth().data() + fb.pixelIndex(0, y) : nullptr;

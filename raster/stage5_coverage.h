@@ -79,6 +79,10 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
 // How many binned triangles ahead a tile's loop prefetches.
 constexpr size_t kPrefetchAhead = 4;
 
+// Whether a draw's fragments run a shader: it has one, and a color target
+// to write or fragments it may discard.
+bool runsShader(const DrawCall& call, const Framebuffer& fb);
+
 // Whether a draw takes rasterizeTriangle's depth-only loop: no shader to
 // run, no stencil test, the depth test on (the shadow maps' light passes).
 bool drawsDepthOnly(const DrawCall& call, const Framebuffer& fb);

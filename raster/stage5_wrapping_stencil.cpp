@@ -145,10 +145,10 @@ SL_SIMD_CLONES
 // a triangle whose fragments all pass or all fail takes one step everywhere,
 // without a depth per pixel.
 template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES
-void wrappingStencilTriangle(const DrawExecution& draw, const SetupTriangle& t, const TileRect& tile,
-                             TileDepthBounds* depthBounds, uint8_t passStep, uint8_t failStep, uint8_t writeMask,
-                             Framebuffer& fb, RasterStats& stats) {
+[[gnu::always_inline]] inline void wrappingStencilFragments(const DrawExecution& draw, const SetupTriangle& t,
+                                                            const TileRect& tile, TileDepthBounds* depthBounds,
+                                                            uint8_t passStep, uint8_t failStep, uint8_t writeMask,
+                                                            Framebuffer& fb, RasterStats& stats) {
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
   float least = 0.0f, greatest = 0.0f;
@@ -191,6 +191,44 @@ void wrappingStencilTriangle(const DrawExecution& draw, const SetupTriangle& t, 
   stats.stencilWrites += writes;
 }
 
+// One triangle, for rasterizeTriangle.
+template <CompareFunc Func, bool WriteDepth>
+SL_SIMD_CLONES
+void wrappingStencilTriangle(const DrawExecution& draw, const SetupTriangle& t, const TileRect& tile,
+                             TileDepthBounds* depthBounds, uint8_t passStep, uint8_t failStep, uint8_t writeMask,
+                             Framebuffer& fb, RasterStats& stats) {
+  wrappingStencilFragments<Func, WriteDepth>(draw, t, tile, depthBounds, passStep, failStep, writeMask, fb, stats);
+}
+
+// A face's steps on a depth pass and fail, and its write mask.
+struct WrappingFace {
+  uint8_t passStep, failStep, writeMask;
+};
+
+// The face's steps, or nullopt when it is not a wrapping face.
+std::optional<WrappingFace> wrappingFace(const StencilFace& face) {
+  const std::optional<uint8_t> onPass = wrappingStep(face.depthPass, face), onFail = wrappingStep(face.depthFail, face);
+  if (face.func != CompareFunc::Always || !onPass || !onFail) return std::nullopt;
+  return WrappingFace{*onPass, *onFail, face.writeMask};
+}
+
+// A tile's bin of one chunk of a draw whose faces both wrap: each triangle
+// unpacked and drawn in one cloned call for the whole bin, as depthOnlyBin
+// does it (the spheres' volumes are 1.2M triangle visits of tiles a frame).
+template <CompareFunc Func, bool WriteDepth>
+SL_SIMD_CLONES
+void wrappingStencilBin(const DrawExecution& draw, const PackedTriangle* triangles, const uint32_t* entries,
+                        size_t count, const TileRect& tile, TileDepthBounds* depthBounds, const WrappingFace& front,
+                        const WrappingFace& back, Framebuffer& fb, RasterStats& stats) {
+  for (size_t e = 0; e < count; ++e) {
+    if (e + kPrefetchAhead < count) __builtin_prefetch(&triangles[entries[e + kPrefetchAhead]]);
+    const SetupTriangle t = unpack(triangles[entries[e]], nullptr);
+    const WrappingFace& face = t.frontFacing ? front : back;
+    wrappingStencilFragments<Func, WriteDepth>(draw, t, tile, depthBounds, face.passStep, face.failStep,
+                                               face.writeMask, fb, stats);
+  }
+}
+
 using WrappingStencilTriangleFn = void (*)(const DrawExecution&, const SetupTriangle&, const TileRect&,
                                            TileDepthBounds*, uint8_t, uint8_t, uint8_t, Framebuffer&, RasterStats&);
 
@@ -199,18 +237,44 @@ struct WrappingStencilLoop {
   static constexpr WrappingStencilTriangleFn fn = wrappingStencilTriangle<Func, WriteDepth>;
 };
 
+using WrappingStencilBinFn = void (*)(const DrawExecution&, const PackedTriangle*, const uint32_t*, size_t,
+                                      const TileRect&, TileDepthBounds*, const WrappingFace&, const WrappingFace&,
+                                      Framebuffer&, RasterStats&);
+
+template <CompareFunc Func, bool WriteDepth>
+struct WrappingStencilBinLoop {
+  static constexpr WrappingStencilBinFn fn = wrappingStencilBin<Func, WriteDepth>;
+};
+
 }  // namespace
 
 bool rasterizeWrappingStencil(const DrawExecution& draw, const SetupTriangle& t, const TileRect& tile,
                               TileDepthBounds* depthBounds, Framebuffer& fb, RasterStats& stats) {
   const DrawCall& call = *draw.call;
-  const StencilFace& face = t.frontFacing ? call.state.stencil.front : call.state.stencil.back;
-  const std::optional<uint8_t> onPass = wrappingStep(face.depthPass, face), onFail = wrappingStep(face.depthFail, face);
-  if (face.func != CompareFunc::Always || !onPass || !onFail) return false;
+  const std::optional<WrappingFace> face =
+      wrappingFace(t.frontFacing ? call.state.stencil.front : call.state.stencil.back);
+  if (!face) return false;
   const WrappingStencilTriangleFn wrapping =
       spanLoopFor<WrappingStencilLoop>(call.state.depth.func, call.state.depth.writeMask);
-  wrapping(draw, t, tile, depthBounds, *onPass, *onFail, face.writeMask, fb, stats);
+  wrapping(draw, t, tile, depthBounds, face->passStep, face->failStep, face->writeMask, fb, stats);
   return true;
+}
+
+bool drawsWrappingStencil(const DrawCall& call, const Framebuffer& fb) {
+  return !runsShader(call, fb) && call.state.stencil.enabled && fb.hasStencil() && call.state.depth.testEnabled &&
+         fb.hasDepth() && wrappingFace(call.state.stencil.front) && wrappingFace(call.state.stencil.back);
+}
+
+void rasterizeWrappingStencilBin(const DrawExecution& draw, std::span<const PackedTriangle> triangles,
+                                 std::span<const uint32_t> entries, const TileRect& tile,
+                                 TileDepthBounds* depthBounds, Framebuffer& fb, RasterStats& stats) {
+  const DrawCall& call = *draw.call;
+  const std::optional<WrappingFace> front = wrappingFace(call.state.stencil.front);
+  const std::optional<WrappingFace> back = wrappingFace(call.state.stencil.back);
+  const WrappingStencilBinFn wrapping =
+      spanLoopFor<WrappingStencilBinLoop>(call.state.depth.func, call.state.depth.writeMask);
+  wrapping(draw, triangles.data(), entries.data(), entries.size(), tile, depthBounds, front.value(), back.value(), fb,
+           stats);
 }
 
 bool TileDepthBounds::find(const Framebuffer& fb, const TileRect& tile, float& least, float& greatest) {

@@ -6,6 +6,8 @@
 // depth test everywhere takes one stencil step everywhere.
 #pragma once
 
+#include <span>
+
 #include "raster/stage5_coverage.h"
 
 namespace sl::raster {
@@ -15,5 +17,14 @@ namespace sl::raster {
 // run); returns false, having done nothing, otherwise.
 bool rasterizeWrappingStencil(const DrawExecution& draw, const SetupTriangle& t, const TileRect& tile,
                               TileDepthBounds* depthBounds, Framebuffer& fb, RasterStats& stats);
+
+// Whether every triangle of a draw is drawn so: both faces are such faces.
+bool drawsWrappingStencil(const DrawCall& call, const Framebuffer& fb);
+
+// Such a draw's triangles in a tile's bin of one chunk: each
+// triangles[entries[k]], in order, drawn as rasterizeWrappingStencil draws it.
+void rasterizeWrappingStencilBin(const DrawExecution& draw, std::span<const PackedTriangle> triangles,
+                                 std::span<const uint32_t> entries, const TileRect& tile,
+                                 TileDepthBounds* depthBounds, Framebuffer& fb, RasterStats& stats);
 
 }  // namespace sl::raster
