@@ -41,8 +41,8 @@ std::optional<uint8_t> wrappingStep(StencilOp op, const StencilFace& face) {
 enum class DepthOutcome { Mixed, AllPass, AllFail };
 
 template <CompareFunc Func>
-DepthOutcome depthOutcome(const DrawExecution& draw, const SetupTriangle& t, int xa, int xb, int ya, int yb,
-                          float least, float greatest) {
+[[gnu::always_inline]] inline DepthOutcome depthOutcome(const DrawExecution& draw, const SetupTriangle& t, int xa,
+                                                       int xb, int ya, int yb, float least, float greatest) {
   if constexpr (Func == CompareFunc::Never) return DepthOutcome::AllFail;
   if constexpr (Func == CompareFunc::Always) return DepthOutcome::AllPass;
   const double rows[2] = {rowDepth(t, ya), rowDepth(t, yb)};
