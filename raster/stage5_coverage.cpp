@@ -176,6 +176,7 @@ template <CompareFunc Func, bool WriteDepth>
                                                        int xa, int xb, int ya, int yb, Framebuffer& fb,
                                                        uint64_t& covered, uint64_t& passed) {
   float* depth = fb.depth().data();
+  LaneMask passes = {};  // minus each lane's passes: summed once per triangle, not per row
   forEachNarrowRow(t, start, xa, xb, ya, yb, [&](int y, unsigned inside) {
     float* window = depth + fb.pixelIndex(start, y);
     DepthLanes stored;
@@ -187,8 +188,9 @@ template <CompareFunc Func, bool WriteDepth>
       std::memcpy(window, &result, sizeof result);
     }
     covered += uint32_t(std::popcount(inside));
-    passed += setLanes(pass);
+    passes += pass;
   });
+  passed += setLanes(passes);
 }
 
 // A depth-only triangle's fragments in the part [xa, xb] x [ya, yb] of a

@@ -180,7 +180,8 @@ static_assert(kNarrowColumns == 4, "the lane constants below list four lanes");
   return ((LaneMask{} + int32_t(bits)) & bit) != 0;
 }
 
-// How many lanes of a mask are set.
+// How many lanes of a mask are set; of a sum of masks, how many lanes were
+// set in all of them together.
 [[gnu::always_inline]] inline uint32_t setLanes(LaneMask mask) {
   return uint32_t(-(mask[0] + mask[1] + mask[2] + mask[3]));
 }
