@@ -7,6 +7,7 @@ add_library(shadowlab_raster STATIC
   stage3_setup.cpp
   stage4_bin.cpp
   stage5_coverage.cpp
+  stage5_depth_only.cpp
   stage5_wrapping_stencil.cpp
   worker_pool.cpp
   rasterizer.cpp

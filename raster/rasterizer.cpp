@@ -10,6 +10,7 @@
 #include "raster/stage3_setup.h"
 #include "raster/stage4_bin.h"
 #include "raster/stage5_coverage.h"
+#include "raster/stage5_depth_only.h"
 #include "raster/stage5_wrapping_stencil.h"
 #include "raster/worker_pool.h"
 

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "raster/simd_dispatch.h"
+#include "raster/stage5_depth_only.h"
 #include "raster/stage5_spans.h"
 #include "raster/stage5_wrapping_stencil.h"
 #include "raster/stage6_fragment.h"
@@ -148,102 +149,6 @@ void rasterizeTriangleReference(const DrawExecution& draw, const SetupTriangle& 
 
 namespace {
 
-// Depth-only fragments (no shader to run, no stencil): the shadow-map pass.
-// Branch-free, so the compiler vectorises it: a failed test stores back the
-// value it read (the tile is this worker's alone), and the count is summed
-// in 32 bits over a span of at most a tile's width.
-template <CompareFunc Func, bool WriteDepth>
-[[gnu::always_inline]] inline uint32_t depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first,
-                                                     int last, int y, float* depthRow) {
-  const double row = rowDepth(t, y);
-  uint32_t passed = 0;
-  for (int x = first; x <= last; ++x) {
-    const float depth = depthInRow(draw, t, row, x);
-    const float stored = depthRow[x];
-    const bool pass = compare<float>(Func, depth, stored);
-    if constexpr (WriteDepth) depthRow[x] = pass ? depth : stored;
-    passed += pass;
-  }
-  return passed;
-}
-
-// A narrow depth-only triangle's rows, each as one vector of
-// kNarrowColumns lanes from `start` (narrowWindowStart): no loop over a
-// row's one to four fragments, whose varying count the branch predictor
-// kept missing. Lanes outside the triangle store back the depth they read.
-template <CompareFunc Func, bool WriteDepth>
-[[gnu::always_inline]] inline void depthOnlyNarrowRows(const DrawExecution& draw, const SetupTriangle& t, int start,
-                                                       int xa, int xb, int ya, int yb, Framebuffer& fb,
-                                                       uint64_t& covered, uint64_t& passed) {
-  float* depth = fb.depth().data();
-  LaneMask passes = {};  // minus each lane's passes: summed once per triangle, not per row
-  forEachNarrowRow(t, start, xa, xb, ya, yb, [&](int y, unsigned inside) {
-    float* window = depth + fb.pixelIndex(start, y);
-    DepthLanes stored;
-    std::memcpy(&stored, window, sizeof stored);
-    const DepthLanes incoming = depthsInRow(draw, t, rowDepth(t, y), start);
-    const LaneMask pass = compareLanes<Func>(incoming, stored) & laneMask(inside);
-    if constexpr (WriteDepth) {
-      const DepthLanes result = pass ? incoming : stored;
-      std::memcpy(window, &result, sizeof result);
-    }
-    covered += uint32_t(std::popcount(inside));
-    passes += pass;
-  });
-  passed += setLanes(passes);
-}
-
-// A depth-only triangle's fragments in the part [xa, xb] x [ya, yb] of a
-// tile, the span loop inlined into the row walk; the counts are added to
-// `covered` and `passed`.
-template <CompareFunc Func, bool WriteDepth>
-[[gnu::always_inline]] inline void depthOnlyFragments(const DrawExecution& draw, const SetupTriangle& t,
-                                                      const TileRect& tile, int xa, int xb, int ya, int yb,
-                                                      Framebuffer& fb, uint64_t& covered, uint64_t& passed) {
-  const int start = narrowWindowStart(xa, tile);
-  if (xb - xa < kNarrowColumns && start >= 0) {
-    depthOnlyNarrowRows<Func, WriteDepth>(draw, t, start, xa, xb, ya, yb, fb, covered, passed);
-    return;
-  }
-  float* depth = fb.depth().data();
-  forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
-    covered += uint64_t(last - first + 1);
-    passed += depthOnlySpan<Func, WriteDepth>(draw, t, first, last, y, depth + fb.pixelIndex(0, y));
-  });
-}
-
-// One depth-only triangle in a tile, for rasterizeTriangle (the traced tile).
-template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES
-void depthOnlyTriangle(const DrawExecution& draw, const SetupTriangle& t, const TileRect& tile, int xa, int xb, int ya,
-                       int yb, Framebuffer& fb, RasterStats& stats) {
-  uint64_t covered = 0, passed = 0;
-  depthOnlyFragments<Func, WriteDepth>(draw, t, tile, xa, xb, ya, yb, fb, covered, passed);
-  stats.fragmentsCovered += covered;
-  stats.fragmentsPassed += passed;
-}
-
-// A depth-only draw's bin in a tile: each triangle unpacked and drawn in one
-// cloned call for the whole bin, rather than three calls per triangle (the
-// spheres' light pass draws 1M triangles of 2.5 fragments each).
-template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES
-void depthOnlyBin(const DrawExecution& draw, const PackedTriangle* triangles, const uint32_t* entries, size_t count,
-                  const TileRect& tile, Framebuffer& fb, RasterStats& stats) {
-  uint64_t covered = 0, passed = 0;
-  for (size_t e = 0; e < count; ++e) {
-    // The triangles of a tile are scattered through the chunk: fetch the
-    // next ones while this one is drawn (measured: README, Performance).
-    if (e + kPrefetchAhead < count) __builtin_prefetch(&triangles[entries[e + kPrefetchAhead]]);
-    const SetupTriangle t = unpack(triangles[entries[e]], nullptr);
-    const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
-    const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
-    depthOnlyFragments<Func, WriteDepth>(draw, t, tile, xa, xb, ya, yb, fb, covered, passed);
-  }
-  stats.fragmentsCovered += covered;
-  stats.fragmentsPassed += passed;
-}
-
 // The early tests of a span with the stencil test on: processFragment's
 // stencil test, depth test, stencil update and depth write, in the same
 // order, without the per-pixel edge values only a shader's varyings need.
@@ -357,20 +262,10 @@ void visibilityBin(const DrawExecution& draw, const PackedTriangle* triangles, c
     const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
     const int start = narrowWindowStart(xa, tile);
     if (xb - xa < kNarrowColumns && start >= 0) {
-      // As depthOnlyNarrowRows: each row one vector of kNarrowColumns lanes.
+      // Each row one vector of kNarrowColumns lanes, as in the depth-only pass.
       forEachNarrowRow(t, start, xa, xb, ya, yb, [&](int y, unsigned inside) {
         LaneMask pass = laneMask(inside);
-        if constexpr (readsDepth) {
-          float* window = fb.depth().data() + fb.pixelIndex(start, y);
-          DepthLanes stored;
-          std::memcpy(&stored, window, sizeof stored);
-          const DepthLanes incoming = depthsInRow(draw, t, rowDepth(t, y), start);
-          pass &= compareLanes<Func>(incoming, stored);
-          if constexpr (WriteDepth) {
-            const DepthLanes result = pass ? incoming : stored;
-            std::memcpy(window, &result, sizeof result);
-          }
-        }
+        if constexpr (readsDepth) pass = depthTestWindow<Func, WriteDepth>(draw, t, fb, start, y, inside);
         int32_t* winners = record.tileWinners + size_t(y - tile.y0) * tileWidth + size_t(start - tile.x0);
         LaneMask winner;
         std::memcpy(&winner, winners, sizeof winner);
@@ -546,19 +441,6 @@ void shadeBatch(const DrawExecution& draw, const SetupTriangle& t, const Triangl
   }
 }
 
-using DepthOnlyTriangleFn = void (*)(const DrawExecution&, const SetupTriangle&, const TileRect&, int, int, int, int,
-                                     Framebuffer&, RasterStats&);
-
-template <CompareFunc Func, bool WriteDepth>
-struct DepthOnlyLoop {
-  static constexpr DepthOnlyTriangleFn fn = depthOnlyTriangle<Func, WriteDepth>;
-};
-using DepthOnlyBinFn = void (*)(const DrawExecution&, const PackedTriangle*, const uint32_t*, size_t, const TileRect&,
-                               Framebuffer&, RasterStats&);
-template <CompareFunc Func, bool WriteDepth>
-struct DepthOnlyBinLoop {
-  static constexpr DepthOnlyBinFn fn = depthOnlyBin<Func, WriteDepth>;
-};
 template <CompareFunc Func, bool WriteDepth>
 struct EarlyDepthLoop {
   static constexpr EarlyDepthSpanFn fn = earlyDepthSpan<Func, WriteDepth>;
@@ -578,19 +460,6 @@ struct VisibilityBinLoop {
 bool runsShader(const DrawCall& call, const Framebuffer& fb) {
   // (A run shader cannot discard: Rasterizer::draw refuses it.)
   return (call.fragmentShader || call.runShader) && (call.shaderMayDiscard || fb.colorTargetCount() > 0);
-}
-
-bool drawsDepthOnly(const DrawCall& call, const Framebuffer& fb) {
-  return !runsShader(call, fb) && !(call.state.stencil.enabled && fb.hasStencil()) && call.state.depth.testEnabled &&
-         fb.hasDepth();
-}
-
-void rasterizeDepthOnlyBin(const DrawExecution& draw, std::span<const PackedTriangle> triangles,
-                           std::span<const uint32_t> entries, const TileRect& tile, Framebuffer& fb,
-                           RasterStats& stats) {
-  const DepthState& depth = draw.call->state.depth;
-  spanLoopFor<DepthOnlyBinLoop>(depth.func, depth.writeMask)(draw, triangles.data(), entries.data(), entries.size(),
-                                                             tile, fb, stats);
 }
 
 void testVisibilityBin(const DrawExecution& draw, std::span<const PackedTriangle> triangles,
@@ -613,8 +482,7 @@ void rasterizeTriangle(const DrawExecution& draw, const SetupTriangle& t, const 
   const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
   const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
   if (drawsDepthOnly(call, fb)) {
-    spanLoopFor<DepthOnlyLoop>(call.state.depth.func, call.state.depth.writeMask)(draw, t, tile, xa, xb, ya, yb, fb,
-                                                                                  stats);
+    rasterizeDepthOnly(draw, t, tile, fb, stats);
     return;
   }
   // A shader-less stencil pass whose face always passes the stencil test

@@ -83,16 +83,6 @@ constexpr size_t kPrefetchAhead = 4;
 // to write or fragments it may discard.
 bool runsShader(const DrawCall& call, const Framebuffer& fb);
 
-// Whether a draw takes rasterizeTriangle's depth-only loop: no shader to
-// run, no stencil test, the depth test on (the shadow maps' light passes).
-bool drawsDepthOnly(const DrawCall& call, const Framebuffer& fb);
-
-// That loop over a tile's bin of one chunk of a depth-only draw: each
-// triangles[entries[k]], in order, drawn as rasterizeTriangle draws it.
-void rasterizeDepthOnlyBin(const DrawExecution& draw, std::span<const PackedTriangle> triangles,
-                           std::span<const uint32_t> entries, const TileRect& tile, Framebuffer& fb,
-                           RasterStats& stats);
-
 // Visible-only shading. An opaque shaded draw (a shader that cannot
 // discard, no blending, every color channel written, no stencil test) leaves
 // in each pixel the color of the last of its fragments to pass the depth test

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <cstring>
 
 #include "raster/stage5_coverage.h"
 #include "raster/stage6_fragment.h"
@@ -221,6 +222,25 @@ template <CompareFunc Func>
   }
   return LaneMask{} - 1;
 }
+// The depth test of one narrow row as a vector: the window of
+// kNarrowColumns columns from `start` (narrowWindowStart), its covered
+// columns in `inside`. Returns the covered lanes that pass; with WriteDepth
+// their depths are written, and the other lanes store back what they read.
+template <CompareFunc Func, bool WriteDepth>
+[[gnu::always_inline]] inline LaneMask depthTestWindow(const DrawExecution& draw, const SetupTriangle& t,
+                                                       Framebuffer& fb, int start, int y, unsigned inside) {
+  float* window = fb.depth().data() + fb.pixelIndex(start, y);
+  DepthLanes stored;
+  std::memcpy(&stored, window, sizeof stored);
+  const DepthLanes incoming = depthsInRow(draw, t, rowDepth(t, y), start);
+  const LaneMask pass = compareLanes<Func>(incoming, stored) & laneMask(inside);
+  if constexpr (WriteDepth) {
+    const DepthLanes result = pass ? incoming : stored;
+    std::memcpy(window, &result, sizeof result);
+  }
+  return pass;
+}
+
 
 // Calls span(y, first, last) for each row of [ya, yb] in which the triangle
 // covers the pixel centres [first, last] of [xa, xb]: a narrow triangle's
