@@ -145,28 +145,4 @@ ClipResult clipTriangle(const ClipContext& ctx, const VertexOut& a, const Vertex
   return ClipResult::Clipped;
 }
 
-bool toWindow(const ClipContext& ctx, const VertexOut& v, WindowVertex& out) {
-  // Perspective division (GL 4.5 §13.6) in double, then the viewport
-  // transformation (§13.8): x_w = (p_x / 2) x_d + o_x, z_w from the depth
-  // range and clip-control depth mode.
-  const double invW = 1.0 / double(v.clip.w);
-  // Every vertex lies inside the guard band by clipping, but a vertex made
-  // on the w > 0 plane has a w near 1e-30, where the float rounding of its
-  // interpolated x and y is vastly larger than w: x / w could reach 1e20
-  // and overflow the fixed-point budget (conventions.h). Such a vertex is
-  // moved back onto the band it belongs to (found by fuzz_raster).
-  const double xNdc = std::clamp(double(v.clip.x) * invW, -ctx.guardX, ctx.guardX),
-               yNdc = std::clamp(double(v.clip.y) * invW, -ctx.guardY, ctx.guardY),
-               zNdc = double(v.clip.z) * invW;
-  out.x = ctx.viewportX + (xNdc + 1.0) * 0.5 * ctx.viewportWidth;
-  // y_ndc = +1 is the top of the viewport, which is its first image row.
-  out.y = ctx.viewportTopY + (1.0 - yNdc) * 0.5 * ctx.viewportHeight;
-  const double n = ctx.depthNear, f = ctx.depthFar;
-  const double zWindow = ctx.depthMode == DepthMode::ZeroToOne ? (f - n) * zNdc + n
-                                                               : 0.5 * (f - n) * zNdc + 0.5 * (n + f);
-  out.depth = float(zWindow);
-  out.invW = float(invW);
-  return std::isfinite(out.x) && std::isfinite(out.y) && std::isfinite(zWindow) && std::isfinite(invW);
-}
-
 }  // namespace sl::raster

@@ -43,10 +43,6 @@ double minimumResolvableDepthDifference(float maxDepth) {
   return std::ldexp(1.0, k - 24);
 }
 
-SnappedVertex snapToFixedPoint(const WindowVertex& w) {
-  return SnappedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), w.depth, w.invW};
-}
-
 SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const SnappedVertex& b,
                           const SnappedVertex& c, const std::array<uint32_t, 3>& varyingSources, uint32_t primitiveId,
                           std::vector<PackedTriangle>& triangles, std::vector<VaryingSetup>* varyingSetups) {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -116,7 +117,12 @@ struct SnappedVertex {
   float depth = 0;  // WindowVertex::depth
   float invW = 1;   // WindowVertex::invW
 };
-SnappedVertex snapToFixedPoint(const WindowVertex& w);
+// Inline: returned through memory from a call, the vertex was stored in two
+// halves and read back whole, which store forwarding cannot serve (a stall
+// per vertex in stage 1).
+inline SnappedVertex snapToFixedPoint(const WindowVertex& w) {
+  return SnappedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), w.depth, w.invW};
+}
 
 // Sets up one triangle from its snapped vertices (a vertex shared by several
 // unclipped triangles is transformed and snapped once, in stage 1's order).
