@@ -227,6 +227,12 @@ std::optional<MeshInstance> buildInstance(const tinygltf::Model& model, const Pl
 
     // Normals: given ones by the inverse transpose, else flat (§3.7.2.1).
     if (attributes.normals.empty()) {
+      // The indexed positions are kept for positions-only passes, unless a
+      // dropped triangle left unused (non-finite) ones among them.
+      if (dropped == 0) {
+        out.sharedPositions = out.positions;
+        out.sharedIndices = out.indices;
+      }
       unindexWithFlatNormals(out, attributes.texcoords);
       ++stats.flatShadedPrimitives;
     } else {

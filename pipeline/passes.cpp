@@ -143,10 +143,11 @@ void drawDepthOnly(raster::Rasterizer& rasterizer, raster::Framebuffer& target, 
       call.state.cull.enabled = !item.material->doubleSided;
       call.state.cull.face = raster::CullFace::Back;
     }
-    call.vertexCount = uint32_t(mesh.positions.size());
-    call.indices = mesh.indices;
-    call.vertexShader = [&mesh, clipFromWorld](uint32_t i, VertexOut& out) {
-      out.clip = clipFromWorld * glm::vec4(mesh.positions[i], 1.0f);
+    const MeshInstance::PositionStream stream = mesh.positionStream();
+    call.vertexCount = uint32_t(stream.positions.size());
+    call.indices = stream.indices;
+    call.vertexShader = [positions = stream.positions, clipFromWorld](uint32_t i, VertexOut& out) {
+      out.clip = clipFromWorld * glm::vec4(positions[i], 1.0f);
     };
     rasterizer.draw(target, std::move(call));
   }

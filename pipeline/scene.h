@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,10 +64,27 @@ struct MeshInstance {
   std::vector<glm::vec2> texcoords;  ///< TEXCOORD_0, empty if the primitive has none
   std::vector<uint32_t> indices;     ///< triangle list; 0..n-1 for non-indexed input
   bool hasFlatNormals = false;       ///< normals computed per triangle (un-indexed vertices)
+  /// With flat normals: the primitive's own indexed positions and triangle
+  /// list, the same triangles in the same order with each position once,
+  /// for the passes that read positions alone. Empty otherwise.
+  std::vector<glm::vec3> sharedPositions;
+  std::vector<uint32_t> sharedIndices;
   glm::vec3 boundsMin{0.0f};         ///< world-space box over the vertices used by triangles
   glm::vec3 boundsMax{0.0f};
 
   size_t triangleCount() const { return indices.size() / 3; }
+  /// The vertices and triangle list of a pass that reads positions alone (a
+  /// depth-only pass): the same triangles, the shared vertices where there
+  /// are some. Un-indexed for flat normals, zdm2's arena has 2.5 corners per
+  /// position, each shaded once per corner otherwise.
+  struct PositionStream {
+    std::span<const glm::vec3> positions;
+    std::span<const uint32_t> indices;
+  };
+  PositionStream positionStream() const {
+    if (sharedPositions.empty()) return {positions, indices};
+    return {sharedPositions, sharedIndices};
+  }
   void updateBounds();
 };
 

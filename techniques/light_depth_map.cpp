@@ -223,11 +223,15 @@ void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items
     const bool sampleAlpha = masked && texture;
     raster::DrawCall call;
     call.state = state;
-    call.vertexCount = uint32_t(mesh.positions.size());
-    call.indices = mesh.indices;
+    // Without a texture to sample, positions are all the pass reads.
+    const MeshInstance::PositionStream stream =
+        sampleAlpha ? MeshInstance::PositionStream{mesh.positions, mesh.indices} : mesh.positionStream();
+    call.vertexCount = uint32_t(stream.positions.size());
+    call.indices = stream.indices;
     call.varyingCount = sampleAlpha ? 2 : 0;
-    call.vertexShader = [&mesh, clipFromWorld, sampleAlpha](uint32_t i, raster::VertexOut& out) {
-      out.clip = clipFromWorld * glm::vec4(mesh.positions[i], 1.0f);
+    call.vertexShader = [&mesh, positions = stream.positions, clipFromWorld, sampleAlpha](uint32_t i,
+                                                                                       raster::VertexOut& out) {
+      out.clip = clipFromWorld * glm::vec4(positions[i], 1.0f);
       if (sampleAlpha) {
         out.varyings[0] = mesh.texcoords[i].x;
         out.varyings[1] = mesh.texcoords[i].y;

@@ -191,10 +191,12 @@ void PlanarShadowTechnique::render(RenderContext& context, const FrameRequest& r
       const MeshInstance& mesh = *item.mesh;
       raster::DrawCall call;
       call.state = state;
-      call.vertexCount = uint32_t(mesh.positions.size());
-      call.indices = mesh.indices;
-      call.vertexShader = [&mesh, clipFromProjected, plane, lightHeight](uint32_t i, raster::VertexOut& out) {
-        const glm::vec4 pWorld(mesh.positions[i], 1.0f);
+      const MeshInstance::PositionStream stream = mesh.positionStream();
+      call.vertexCount = uint32_t(stream.positions.size());
+      call.indices = stream.indices;
+      call.vertexShader = [positions = stream.positions, clipFromProjected, plane,
+                           lightHeight](uint32_t i, raster::VertexOut& out) {
+        const glm::vec4 pWorld(positions[i], 1.0f);
         out.clip = clipFromProjected * pWorld;
         const float height = glm::dot(plane, pWorld);
         out.clipDistance[0] = height;

@@ -4,11 +4,17 @@
 #include "pipeline/errors.h"
 #include "pipeline/gltf_loader.h"
 #include "pipeline/image_io.h"
+#include "pipeline/passes.h"
+#include "raster/rasterizer.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace sl {
 namespace {
@@ -110,6 +116,65 @@ TEST(GltfFeatures, MissingNormalsGiveFlatNormalsOnUnindexedVertices) {
   }
   EXPECT_GT(test::signedVolume(cube), 0.0);
   EXPECT_TRUE(logHas(scene, "flat normals"));
+  // The indexed positions stay for positions-only passes: 24 vertices (four a
+  // face), and through them every triangle's corners, in order, bit for bit.
+  const MeshInstance::PositionStream stream = cube.positionStream();
+  ASSERT_EQ(stream.positions.size(), 24u);
+  ASSERT_EQ(stream.indices.size(), cube.indices.size());
+  for (size_t k = 0; k < cube.indices.size(); ++k) {
+    ASSERT_LT(stream.indices[k], stream.positions.size());
+    EXPECT_EQ(stream.positions[stream.indices[k]], cube.positions[k]) << "corner " << k;
+  }
+}
+
+TEST(GltfFeatures, GivenNormalsShareTheirVerticesWithPositionsOnlyPasses) {
+  const Scene scene = load(test::cubeAsset({}, true));
+  const MeshInstance& cube = scene.meshes[0];
+  EXPECT_FALSE(cube.hasFlatNormals);
+  EXPECT_TRUE(cube.sharedPositions.empty());
+  const MeshInstance::PositionStream stream = cube.positionStream();
+  EXPECT_EQ(stream.positions.data(), cube.positions.data());
+  EXPECT_EQ(stream.indices.data(), cube.indices.data());
+  EXPECT_EQ(stream.indices.size(), 36u);
+}
+
+TEST(GltfFeatures, FlatNormalsAfterDroppedTrianglesKeepNoPositionStream) {
+  GltfBuilder asset = test::cubeAsset({}, false);
+  // Vertex 0 (two triangles of the first face) made NaN in the buffer: the
+  // indexed positions would keep it, unused, so none are kept.
+  const float nan = std::nanf("");
+  std::memcpy(asset.bin().data(), &nan, sizeof nan);
+  const Scene scene = load(asset);
+  const MeshInstance& cube = scene.meshes[0];
+  ASSERT_EQ(cube.triangleCount(), 10u);
+  EXPECT_TRUE(cube.hasFlatNormals);
+  EXPECT_TRUE(cube.sharedPositions.empty());
+  EXPECT_EQ(cube.positionStream().positions.data(), cube.positions.data());
+}
+
+TEST(GltfFeatures, DepthPassOverThePositionStreamDrawsTheSameMap) {
+  // A depth-only pass of the flat-normal cube from its 24 indexed positions,
+  // and from its 36 un-indexed corners: the same triangles, the same bits.
+  const Scene scene = load(test::cubeAsset({{"rotation", {0.2, 0.3, 0.1, 0.927}}}, false));
+  Scene unindexed = scene;
+  unindexed.meshes[0].sharedPositions.clear();
+  unindexed.meshes[0].sharedIndices.clear();
+  ASSERT_EQ(scene.meshes[0].positionStream().positions.size(), 24u);
+  ASSERT_EQ(unindexed.meshes[0].positionStream().positions.size(), 36u);
+  const glm::mat4 clipFromWorld = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -2.0f, 2.0f);
+  raster::RenderState state;
+  state.depth.testEnabled = true;
+  state.depth.func = raster::CompareFunc::Less;
+  auto depthMap = [&](const Scene& s) {
+    raster::Rasterizer rasterizer(raster::RasterConfig{1, raster::kDefaultTileSize});
+    raster::Framebuffer target({64, 64, 0, true, false});
+    rasterizer.clear(target, {});
+    drawDepthOnly(rasterizer, target, makeDrawList(s), clipFromWorld, state);
+    return std::vector<float>(target.depth().begin(), target.depth().end());
+  };
+  const std::vector<float> shared = depthMap(scene), corners = depthMap(unindexed);
+  EXPECT_LT(*std::min_element(shared.begin(), shared.end()), 1.0f);  // the cube covers pixels
+  EXPECT_EQ(shared, corners);
 }
 
 TEST(GltfFeatures, DegenerateTriangleGetsUpNormal) {

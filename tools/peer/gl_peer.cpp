@@ -136,6 +136,10 @@ std::vector<T> readRows(int width, int height, GLenum format, GLenum type, int c
 struct MeshBuffers {
   GLuint vao = 0;
   GLsizei indexCount = 0;
+  // The depth pass's vertices: the mesh's position stream, as shadowlab's
+  // depth pass draws it (MeshInstance::positionStream).
+  GLuint positionsVao = 0;
+  GLsizei positionsIndexCount = 0;
   bool cull = true;  // single-sided material: back faces culled (glTF 2.0 §3.9.5)
 };
 
@@ -152,7 +156,7 @@ struct GlPeer::Impl {
   void makeContext(int threads);
   void upload();
   void makeTargets();
-  void drawMeshes();
+  void drawMeshes(bool positionsOnly);
 };
 
 void GlPeer::Impl::makeContext(int threads) {
@@ -193,6 +197,14 @@ void GlPeer::Impl::upload() {
     glEnableVertexAttribArray(1);
     uploadBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
     buffers.indexCount = GLsizei(mesh.indices.size());
+    const MeshInstance::PositionStream stream = mesh.positionStream();
+    glGenVertexArrays(1, &buffers.positionsVao);
+    glBindVertexArray(buffers.positionsVao);
+    uploadBuffer(GL_ARRAY_BUFFER, stream.positions.data(), stream.positions.size() * sizeof(glm::vec3));
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(0);
+    uploadBuffer(GL_ELEMENT_ARRAY_BUFFER, stream.indices.data(), stream.indices.size() * sizeof(uint32_t));
+    buffers.positionsIndexCount = GLsizei(stream.indices.size());
     buffers.cull = !item.material->doubleSided;
     meshes.push_back(buffers);
   }
@@ -258,12 +270,13 @@ void GlPeer::Impl::makeTargets() {
 }
 
 // Every mesh, culled as its material says (the bound program's attributes).
-void GlPeer::Impl::drawMeshes() {
+void GlPeer::Impl::drawMeshes(bool positionsOnly) {
   for (const MeshBuffers& mesh : meshes) {
     if (mesh.cull) glEnable(GL_CULL_FACE);
     else glDisable(GL_CULL_FACE);
-    glBindVertexArray(mesh.vao);
-    glDrawElements(GL_TRIANGLES, mesh.indexCount, GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(positionsOnly ? mesh.positionsVao : mesh.vao);
+    glDrawElements(GL_TRIANGLES, positionsOnly ? mesh.positionsIndexCount : mesh.indexCount, GL_UNSIGNED_INT,
+                   nullptr);
   }
 }
 
@@ -295,7 +308,7 @@ void GlPeer::runDepth() {
   glUniform1f(glGetUniformLocation(g.depthProgram, "nudgeNdc"), 0.0f);
   glClearDepth(1.0);
   glClear(GL_DEPTH_BUFFER_BIT);
-  g.drawMeshes();
+  g.drawMeshes(true);
   glFinish();
 }
 
@@ -316,7 +329,7 @@ void GlPeer::runCamera() {
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  g.drawMeshes();
+  g.drawMeshes(false);
   glFinish();
 }
 
@@ -331,7 +344,7 @@ void GlPeer::prepareStencil() {
   glClearDepth(1.0);
   glClearStencil(0);
   glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-  g.drawMeshes();
+  g.drawMeshes(false);
   glFinish();
 }
 
