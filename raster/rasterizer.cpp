@@ -34,6 +34,8 @@ namespace {
 constexpr uint32_t kVerticesPerTask = 4096;
 constexpr uint32_t kVerticesPerBlock = 64;
 constexpr uint32_t kTrianglesPerChunk = 4096;
+// How many chunks ahead a tile fetches its bin's bounds (renderTile).
+constexpr size_t kBinPrefetchAhead = 16;
 // A chunk's store of clipped vertices' varyings is indexed below kClippedVertex.
 static_assert(uint64_t(kTrianglesPerChunk) * kMaxPolygonVertices * kMaxVaryings < kClippedVertex);
 // One chunk of a draw's triangles through stages 2 to 4.
@@ -49,9 +51,18 @@ struct Chunk {
   RasterStats stats;
 };
 
+// Which of stage 5's loops a draw takes in a tile that is neither traced nor
+// on the reference path: found once per draw, not in every tile.
+struct DrawPaths {
+  bool depthOnly = false, wrappingStencil = false, visibleOnly = false;
+  bool shades = false;       // a fragment or run shader
+  bool writesDepth = false;  // depth test and depth writes on (GL 4.5 §17.3.6)
+};
+
 struct DrawWork {
   DrawCall call;
   DrawExecution exec;
+  DrawPaths paths;
   ShadedVertices shaded;
   std::vector<uint32_t> outcodes;
   // Vertices inside every clip plane (outcode 0), divided, mapped to the
@@ -400,8 +411,9 @@ class TileVisibility {
 // Stages 5 and 6 for one tile: it walks draws, chunks and bins in submission
 // order. Tiles are disjoint, so workers never touch the same pixel; only the
 // tile that holds the debug pixel writes to debugLog.
-void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid, Framebuffer& fb,
-                const RasterConfig& config, uint64_t batch, RasterStats& stats, std::vector<std::string>& debugLog) {
+void renderTile(int tile, std::span<const DrawWork> draws, std::span<const uint32_t* const> binOffsets,
+                const TileGrid& grid, Framebuffer& fb, const RasterConfig& config, uint64_t batch, RasterStats& stats,
+                std::vector<std::string>& debugLog) {
   const int tx = tile % grid.tilesX, ty = tile / grid.tilesX;
   const TileRect rect{tx * grid.tileSize, ty * grid.tileSize, std::min((tx + 1) * grid.tileSize, fb.width()),
                       std::min((ty + 1) * grid.tileSize, fb.height())};
@@ -416,17 +428,21 @@ void renderTile(int tile, std::span<const DrawWork> draws, const TileGrid& grid,
   // passes, so that the trace shows each triangle's color.
   TileVisibility visibility(rect);
   TileDepthBounds depthBounds;
+  const bool fastPaths = !traced && !config.referencePath;
+  size_t bin = 0;  // the chunk's place in binOffsets
   for (size_t d = 0; d < draws.size(); ++d) {
     const DrawWork& w = draws[d];
-    // Depth is written only where the depth test is on (GL 4.5 §17.3.6).
-    if (w.call.state.depth.testEnabled && w.call.state.depth.writeMask) depthBounds.forget();
-    const bool visibleOnly = !traced && !config.referencePath && shadesVisibleOnly(w.call, fb);
+    if (w.paths.writesDepth) depthBounds.forget();
+    const bool visibleOnly = fastPaths && w.paths.visibleOnly;
     // A draw that may write color in another way comes after the colors of
     // the triangles recorded before it.
-    if (!visibleOnly && (w.call.fragmentShader || w.call.runShader)) visibility.shade(fb);
-    const bool depthOnly = !traced && !config.referencePath && drawsDepthOnly(w.call, fb);
-    const bool wrappingStencil = !traced && !config.referencePath && drawsWrappingStencil(w.call, fb);
-    for (size_t c = 0; c < w.chunkCount; ++c) {
+    if (!visibleOnly && w.paths.shades) visibility.shade(fb);
+    const bool depthOnly = fastPaths && w.paths.depthOnly;
+    const bool wrappingStencil = fastPaths && w.paths.wrappingStencil;
+    for (size_t c = 0; c < w.chunkCount; ++c, ++bin) {
+      // A tile's bins are scattered through memory, one per chunk of every
+      // draw: fetch the bounds of a later one while this one is drawn.
+      if (bin + kBinPrefetchAhead < binOffsets.size()) __builtin_prefetch(binOffsets[bin + kBinPrefetchAhead] + tile);
       const Chunk& chunk = w.chunks[c];
       const uint32_t end = chunk.bins.offsets[size_t(tile) + 1];
       const std::span<const uint32_t> bin(chunk.bins.entries.data() + chunk.bins.offsets[size_t(tile)],
@@ -482,9 +498,16 @@ void Rasterizer::finish() {
   shadeAllVertices(pool, draws);
   // The reference path and the debug trace see every triangle of the bounds.
   setupAllChunks(pool, draws, grid, config_.referencePath || config_.debugPixelX >= 0);
+  std::vector<const uint32_t*> binOffsets;
+  for (DrawWork& w : draws) {
+    const DepthState& depth = w.call.state.depth;
+    w.paths = {drawsDepthOnly(w.call, fb), drawsWrappingStencil(w.call, fb), shadesVisibleOnly(w.call, fb),
+               w.call.fragmentShader || w.call.runShader, depth.testEnabled && depth.writeMask};
+    for (size_t c = 0; c < w.chunkCount; ++c) binOffsets.push_back(w.chunks[c].bins.offsets.data());
+  }
   std::vector<RasterStats> tileStats(size_t(grid.tileCount()));
   pool.parallelFor(size_t(grid.tileCount()), [&](size_t tile) {
-    renderTile(int(tile), draws, grid, fb, config_, batch_, tileStats[tile], debugLog_);
+    renderTile(int(tile), draws, binOffsets, grid, fb, config_, batch_, tileStats[tile], debugLog_);
   });
   // Counters summed in a fixed order; then release the draws' shaders (and
   // what they captured).
