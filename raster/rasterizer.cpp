@@ -34,6 +34,8 @@ namespace {
 constexpr uint32_t kVerticesPerTask = 4096;
 constexpr uint32_t kVerticesPerBlock = 64;
 constexpr uint32_t kTrianglesPerChunk = 4096;
+// A cache line of depths.
+constexpr int kFloatsPerLine = 64 / sizeof(float);
 // How many chunks ahead a tile fetches its bin's bounds (renderTile).
 constexpr size_t kBinPrefetchAhead = 16;
 // A chunk's store of clipped vertices' varyings is indexed below kClippedVertex.
@@ -429,6 +431,14 @@ void renderTile(int tile, std::span<const DrawWork> draws, std::span<const uint3
   TileVisibility visibility(rect);
   TileDepthBounds depthBounds;
   const bool fastPaths = !traced && !config.referencePath;
+  // The tile's stored depths, fetched before its draws test them: its rows
+  // lie a framebuffer's width apart, which the hardware prefetcher does not
+  // follow, and the depth loops waited on their first loads of each row.
+  if (fb.hasDepth()) {
+    const float* depth = fb.depth().data();
+    for (int y = rect.y0; y < rect.y1; ++y)
+      for (int x = rect.x0; x < rect.x1; x += kFloatsPerLine) __builtin_prefetch(depth + fb.pixelIndex(x, y), 1);
+  }
   size_t bin = 0;  // the chunk's place in binOffsets
   for (size_t d = 0; d < draws.size(); ++d) {
     const DrawWork& w = draws[d];
