@@ -34,8 +34,9 @@ namespace {
 constexpr uint32_t kVerticesPerTask = 4096;
 constexpr uint32_t kVerticesPerBlock = 64;
 constexpr uint32_t kTrianglesPerChunk = 4096;
-// A cache line of depths.
+// A cache line of depths, and of colors.
 constexpr int kFloatsPerLine = 64 / sizeof(float);
+constexpr int kColorsPerLine = 64 / sizeof(glm::vec4);
 // How many chunks ahead a tile fetches its bin's bounds (renderTile).
 constexpr size_t kBinPrefetchAhead = 16;
 // A chunk's store of clipped vertices' varyings is indexed below kClippedVertex.
@@ -363,6 +364,14 @@ class TileVisibility {
   // writes does not matter.
   void shade(Framebuffer& fb) {
     if (triangles_.empty()) return;
+    // The colors are written below: their lines fetched while the pixels
+    // are sorted (rows a framebuffer's width apart, as the depths').
+    for (int target = 0; target < fb.colorTargetCount(); ++target) {
+      const glm::vec4* color = fb.color(target).data();
+      for (int row = rect_.y0; row < rect_.y1; ++row)
+        for (int column = rect_.x0; column < rect_.x1; column += kColorsPerLine)
+          __builtin_prefetch(color + fb.pixelIndex(column, row), 1);
+    }
     // Counting sort of the pixels by winner.
     std::vector<uint32_t> start(triangles_.size() + 1, 0);
     for (const int32_t w : winners_)
