@@ -73,10 +73,10 @@ struct MeshInstance {
   glm::vec3 boundsMax{0.0f};
 
   size_t triangleCount() const { return indices.size() / 3; }
-  /// The vertices and triangle list of a pass that reads positions alone (a
-  /// depth-only pass): the same triangles, the shared vertices where there
-  /// are some. Un-indexed for flat normals, zdm2's arena has 2.5 corners per
-  /// position, each shaded once per corner otherwise.
+  /// What a pass that reads positions alone (a depth-only pass) draws: the
+  /// same triangles as positions and indices, over the shared positions
+  /// where the loader kept them (un-indexed for flat normals, zdm2's arena
+  /// has 2.5 vertices per position, each shaded once per vertex).
   struct PositionStream {
     std::span<const glm::vec3> positions;
     std::span<const uint32_t> indices;

@@ -55,7 +55,8 @@ struct Chunk {
 };
 
 // Which of stage 5's loops a draw takes in a tile that is neither traced nor
-// on the reference path: found once per draw, not in every tile.
+// on the reference path: found once per draw (freezeDraws), not in every
+// tile.
 struct DrawPaths {
   bool depthOnly = false, wrappingStencil = false, visibleOnly = false;
   bool shades = false;       // a fragment or run shader
@@ -254,6 +255,9 @@ void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vecto
     w.call = std::move(queue[d]);
     w.exec.call = &w.call;
     w.exec.setup = makeSetupContext(w.call.state, w.call.varyingCount, fb.width(), fb.height());
+    const DepthState& depth = w.call.state.depth;
+    w.paths = {drawsDepthOnly(w.call, fb), drawsWrappingStencil(w.call, fb), shadesVisibleOnly(w.call, fb),
+               w.call.fragmentShader || w.call.runShader, depth.testEnabled && depth.writeMask};
     // Set for every draw: the work slot may hold an earlier draw's range.
     const DepthRange& range = w.call.state.depthRange;
     const bool clamp = w.exec.setup.clip.depthClamp;
@@ -517,13 +521,10 @@ void Rasterizer::finish() {
   shadeAllVertices(pool, draws);
   // The reference path and the debug trace see every triangle of the bounds.
   setupAllChunks(pool, draws, grid, config_.referencePath || config_.debugPixelX >= 0);
+  // After binning, which sizes the offset arrays.
   std::vector<const uint32_t*> binOffsets;
-  for (DrawWork& w : draws) {
-    const DepthState& depth = w.call.state.depth;
-    w.paths = {drawsDepthOnly(w.call, fb), drawsWrappingStencil(w.call, fb), shadesVisibleOnly(w.call, fb),
-               w.call.fragmentShader || w.call.runShader, depth.testEnabled && depth.writeMask};
+  for (const DrawWork& w : draws)
     for (size_t c = 0; c < w.chunkCount; ++c) binOffsets.push_back(w.chunks[c].bins.offsets.data());
-  }
   std::vector<RasterStats> tileStats(size_t(grid.tileCount()));
   pool.parallelFor(size_t(grid.tileCount()), [&](size_t tile) {
     renderTile(int(tile), draws, binOffsets, grid, fb, config_, batch_, tileStats[tile], debugLog_);

@@ -222,6 +222,7 @@ template <CompareFunc Func>
   }
   return LaneMask{} - 1;
 }
+
 // The depth test of one narrow row as a vector: the window of
 // kNarrowColumns columns from `start` (narrowWindowStart), its covered
 // columns in `inside`. Returns the covered lanes that pass; with WriteDepth
@@ -240,7 +241,6 @@ template <CompareFunc Func, bool WriteDepth>
   }
   return pass;
 }
-
 
 // Calls span(y, first, last) for each row of [ya, yb] in which the triangle
 // covers the pixel centres [first, last] of [xa, xb]: a narrow triangle's
