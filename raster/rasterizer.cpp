@@ -41,8 +41,11 @@ constexpr int kColorsPerLine = 64 / sizeof(glm::vec4);
 constexpr size_t kBinPrefetchAhead = 16;
 // A chunk's store of clipped vertices' varyings is indexed below kClippedVertex.
 static_assert(uint64_t(kTrianglesPerChunk) * kMaxPolygonVertices * kMaxVaryings < kClippedVertex);
-// One chunk of a draw's triangles through stages 2 to 4.
-struct Chunk {
+// One chunk of a draw's triangles through stages 2 to 4. A cache line of
+// its own: two workers set up neighbouring chunks at once, and each writes
+// its stats and its vectors' ends for every triangle (sharing lines took
+// the spheres' 2-thread setup from 8.6 to 11.0 ms).
+struct alignas(64) Chunk {
   uint32_t firstTriangle = 0, triangleCount = 0;
   std::vector<PackedTriangle> triangles;
   // triangles[i]'s varying setup, for a draw with varyings; else empty.
@@ -285,6 +288,12 @@ void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vecto
   queue.clear();
 }
 
+// A tile's counters, on a line of their own, as Chunk is: neighbouring
+// tiles are drawn at once.
+struct alignas(64) TileStats {
+  RasterStats stats;
+};
+
 struct Task {
   size_t draw;
   uint32_t index;
@@ -525,15 +534,15 @@ void Rasterizer::finish() {
   std::vector<const uint32_t*> binOffsets;
   for (const DrawWork& w : draws)
     for (size_t c = 0; c < w.chunkCount; ++c) binOffsets.push_back(w.chunks[c].bins.offsets.data());
-  std::vector<RasterStats> tileStats(size_t(grid.tileCount()));
+  std::vector<TileStats> tileStats(size_t(grid.tileCount()));
   pool.parallelFor(size_t(grid.tileCount()), [&](size_t tile) {
-    renderTile(int(tile), draws, binOffsets, grid, fb, config_, batch_, tileStats[tile], debugLog_);
+    renderTile(int(tile), draws, binOffsets, grid, fb, config_, batch_, tileStats[tile].stats, debugLog_);
   });
   // Counters summed in a fixed order; then release the draws' shaders (and
   // what they captured).
   for (const DrawWork& w : draws)
     for (size_t c = 0; c < w.chunkCount; ++c) stats_ += w.chunks[c].stats;
-  for (const RasterStats& s : tileStats) stats_ += s;
+  for (const TileStats& s : tileStats) stats_ += s.stats;
   for (DrawWork& w : draws) w.call = DrawCall{};
   ++batch_;
 }
