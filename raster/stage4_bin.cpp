@@ -15,6 +15,9 @@ TileGrid makeTileGrid(int width, int height, int tileSize) {
   return grid;
 }
 
+// Every tile index is below kSeveralTiles.
+static_assert(uint64_t(kMaxFramebufferSide / kMinTileSize) * (kMaxFramebufferSide / kMinTileSize) < kSeveralTiles);
+
 namespace {
 
 // Whether one edge leaves every pixel centre of [x0, x1] x [y0, y1] outside:
@@ -52,32 +55,40 @@ void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles
     }
   };
   // Count, prefix-sum, then fill in triangle order: a stable counting sort.
-  // The count notes each triangle whose bounds lie in one tile (most of a
-  // million small ones), so that the fill need not read it again.
-  constexpr uint32_t kSeveralTiles = ~0u;
+  // The count notes each triangle's tiles, so that the fill need not read
+  // the triangle again: the tile of one whose bounds lie in one tile (most
+  // of a million small ones), or how many tiles it touches, listed in
+  // severalTiles (a volume's long sides cross many tiles' bounds, and each
+  // tile's edge tests were done twice).
   bins.singleTile.resize(triangles.size());
+  bins.severalTiles.clear();
   for (uint32_t i = 0; i < triangles.size(); ++i) {
     const PackedTriangle& t = triangles[i];
     const int tx = grid.tileOf(t.minX), ty = grid.tileOf(t.minY);
-    const bool single = tx == grid.tileOf(t.maxX) && ty == grid.tileOf(t.maxY);
-    const uint32_t tile = uint32_t(ty * grid.tilesX + tx);
-    bins.singleTile[i] = single ? tile : kSeveralTiles;
-    if (single) {
+    if (tx == grid.tileOf(t.maxX) && ty == grid.tileOf(t.maxY)) {
+      const uint32_t tile = uint32_t(ty * grid.tilesX + tx);
+      bins.singleTile[i] = tile;
       ++bins.offsets[size_t(tile) + 1];
-    } else {
-      forEachTile(t, [&](int several) { ++bins.offsets[size_t(several) + 1]; });
+      continue;
     }
+    const size_t before = bins.severalTiles.size();
+    forEachTile(t, [&](int several) {
+      ++bins.offsets[size_t(several) + 1];
+      bins.severalTiles.push_back(uint32_t(several));
+    });
+    bins.singleTile[i] = kSeveralTiles | uint32_t(bins.severalTiles.size() - before);
   }
   for (int i = 0; i < tiles; ++i) bins.offsets[size_t(i) + 1] += bins.offsets[size_t(i)];
   bins.entries.resize(bins.offsets.back());
   std::vector<uint32_t> cursor(bins.offsets.begin(), bins.offsets.end() - 1);
+  const uint32_t* several = bins.severalTiles.data();
   for (uint32_t i = 0; i < triangles.size(); ++i) {
     const uint32_t tile = bins.singleTile[i];
-    if (tile != kSeveralTiles) {
+    if (!(tile & kSeveralTiles)) {
       bins.entries[cursor[tile]++] = i;
-    } else {
-      forEachTile(triangles[i], [&](int several) { bins.entries[cursor[size_t(several)]++] = i; });
+      continue;
     }
+    for (uint32_t k = 0; k < (tile & ~kSeveralTiles); ++k) bins.entries[cursor[*several++]++] = i;
   }
 }
 

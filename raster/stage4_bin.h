@@ -38,8 +38,15 @@ TileGrid makeTileGrid(int width, int height, int tileSize);
 struct ChunkBins {
   std::vector<uint32_t> offsets;
   std::vector<uint32_t> entries;
-  std::vector<uint32_t> singleTile;  // binning's own: each triangle's tile, if its bounds lie in one
+  // Binning's own: each triangle's tile if its bounds lie in one, else
+  // kSeveralTiles | how many tiles it touches, listed in severalTiles.
+  std::vector<uint32_t> singleTile;
+  std::vector<uint32_t> severalTiles;
 };
+
+// Set in ChunkBins::singleTile for a triangle whose bounds span tiles (tile
+// indices stay below it: kMaxFramebufferSide).
+inline constexpr uint32_t kSeveralTiles = 0x80000000u;
 
 // byBounds: every tile of the bounds, none rejected (the reference path, and
 // the debug pixel's trace of every triangle whose bounds hold the pixel).
