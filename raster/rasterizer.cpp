@@ -76,6 +76,10 @@ struct DrawWork {
   // viewport and snapped once in stage 1; `windowFinite` as toWindow says.
   std::vector<SnappedVertex> snapped;
   std::vector<uint8_t> windowFinite;
+  // For a draw with fewer indices than vertices, 1 for each vertex an index
+  // names: only those are shaded (a shadow volume's side draw names 44 k of
+  // the spheres' 521 k volume vertices). Empty for the others: all shaded.
+  std::vector<uint8_t> referenced;
   uint32_t triangleCount = 0;
   std::vector<Chunk> chunks;  // the first chunkCount are this draw's
   size_t chunkCount = 0;
@@ -273,6 +277,12 @@ void freezeDraws(std::vector<DrawCall>& queue, const Framebuffer& fb, std::vecto
     w.outcodes.resize(w.call.vertexCount);
     w.snapped.resize(w.call.vertexCount);
     w.windowFinite.resize(w.call.vertexCount);
+    w.referenced.clear();
+    if (!w.call.indices.empty() && w.call.indices.size() < w.call.vertexCount) {
+      w.referenced.assign(w.call.vertexCount, 0);
+      for (const uint32_t index : w.call.indices)
+        if (index < w.call.vertexCount) w.referenced[index] = 1;
+    }
     w.chunkCount = (w.triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
     if (w.chunks.size() < w.chunkCount) w.chunks.resize(w.chunkCount);
     for (size_t c = 0; c < w.chunkCount; ++c) {
@@ -311,11 +321,23 @@ void shadeAllVertices(WorkerPool& pool, std::span<DrawWork> draws) {
     // classified, divided, snapped and stored: the shader's stores are
     // done before the loop that reads them back.
     std::array<VertexOut, kVerticesPerBlock> block;
+    std::array<uint32_t, kVerticesPerBlock> ids;
     for (uint32_t first = begin; first < end; first += kVerticesPerBlock) {
-      const uint32_t count = std::min(kVerticesPerBlock, end - first);
-      shadeVertices(w.call, first, std::span(block.data(), count));
+      uint32_t count = std::min(kVerticesPerBlock, end - first);
+      if (w.referenced.empty()) {
+        for (uint32_t k = 0; k < count; ++k) ids[k] = first + k;
+        shadeVertices(w.call, first, std::span(block.data(), count));
+      } else {
+        uint32_t named = 0;
+        for (uint32_t k = 0; k < count; ++k) {
+          ids[named] = first + k;
+          named += w.referenced[first + k];
+        }
+        count = named;
+        shadeVertices(w.call, ids.data(), std::span(block.data(), count));
+      }
       for (uint32_t k = 0; k < count; ++k) {
-        const uint32_t i = first + k;
+        const uint32_t i = ids[k];
         w.outcodes[i] = vertexOutcode(w.exec.setup.clip, block[k]);
         WindowVertex window;
         w.windowFinite[i] = w.outcodes[i] == 0 && toWindow(w.exec.setup.clip, block[k], window);

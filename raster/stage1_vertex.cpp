@@ -18,6 +18,13 @@ void shadeVertices(const DrawCall& call, uint32_t begin, std::span<VertexOut> ou
   }
 }
 
+void shadeVertices(const DrawCall& call, const uint32_t* ids, std::span<VertexOut> out) {
+  for (size_t k = 0; k < out.size(); ++k) {
+    std::memcpy(&out[k], &kDefaults, sizeof(VertexOut));
+    call.vertexShader(ids[k], out[k]);
+  }
+}
+
 void ShadedVertices::reset(uint32_t count, bool clipDistances, int varyingCount) {
   count_ = count;
   clipDistanceCount_ = clipDistances ? size_t(kMaxClipPlanes) : 0;

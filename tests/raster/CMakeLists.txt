@@ -15,6 +15,7 @@ add_executable(test_raster
   test_framebuffer.cpp
   test_interpolation.cpp
   test_polygon_offset.cpp
+  test_referenced_vertices.cpp
   test_run_shader.cpp
   test_shaded_vertices.cpp
   test_stencil.cpp
