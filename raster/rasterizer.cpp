@@ -322,20 +322,16 @@ void shadeAllVertices(WorkerPool& pool, std::span<DrawWork> draws) {
     // done before the loop that reads them back.
     std::array<VertexOut, kVerticesPerBlock> block;
     std::array<uint32_t, kVerticesPerBlock> ids;
+    const bool all = w.referenced.empty();
     for (uint32_t first = begin; first < end; first += kVerticesPerBlock) {
-      uint32_t count = std::min(kVerticesPerBlock, end - first);
-      if (w.referenced.empty()) {
-        for (uint32_t k = 0; k < count; ++k) ids[k] = first + k;
-        shadeVertices(w.call, first, std::span(block.data(), count));
-      } else {
-        uint32_t named = 0;
-        for (uint32_t k = 0; k < count; ++k) {
-          ids[named] = first + k;
-          named += w.referenced[first + k];
-        }
-        count = named;
-        shadeVertices(w.call, ids.data(), std::span(block.data(), count));
+      // The block's vertices, less those that no index names.
+      const uint32_t blockEnd = std::min(first + kVerticesPerBlock, end);
+      uint32_t count = 0;
+      for (uint32_t i = first; i < blockEnd; ++i) {
+        ids[count] = i;
+        count += all || w.referenced[i];
       }
+      shadeVertices(w.call, ids.data(), std::span(block.data(), count));
       for (uint32_t k = 0; k < count; ++k) {
         const uint32_t i = ids[k];
         w.outcodes[i] = vertexOutcode(w.exec.setup.clip, block[k]);

@@ -11,13 +11,6 @@ namespace {
 constexpr VertexOut kDefaults{};
 }  // namespace
 
-void shadeVertices(const DrawCall& call, uint32_t begin, std::span<VertexOut> out) {
-  for (size_t k = 0; k < out.size(); ++k) {
-    std::memcpy(&out[k], &kDefaults, sizeof(VertexOut));
-    call.vertexShader(begin + uint32_t(k), out[k]);
-  }
-}
-
 void shadeVertices(const DrawCall& call, const uint32_t* ids, std::span<VertexOut> out) {
   for (size_t k = 0; k < out.size(); ++k) {
     std::memcpy(&out[k], &kDefaults, sizeof(VertexOut));

@@ -11,8 +11,6 @@
 
 namespace sl::raster {
 
-// Shades vertices [begin, begin + out.size()) of `call` into out, in order.
-void shadeVertices(const DrawCall& call, uint32_t begin, std::span<VertexOut> out);
 // Shades vertices ids[k] of `call` into out[k], in order.
 void shadeVertices(const DrawCall& call, const uint32_t* ids, std::span<VertexOut> out);
 

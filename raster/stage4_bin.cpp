@@ -60,14 +60,14 @@ void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles
   // of a million small ones), or how many tiles it touches, listed in
   // severalTiles (a volume's long sides cross many tiles' bounds, and each
   // tile's edge tests were done twice).
-  bins.singleTile.resize(triangles.size());
+  bins.tileOrCount.resize(triangles.size());
   bins.severalTiles.clear();
   for (uint32_t i = 0; i < triangles.size(); ++i) {
     const PackedTriangle& t = triangles[i];
     const int tx = grid.tileOf(t.minX), ty = grid.tileOf(t.minY);
     if (tx == grid.tileOf(t.maxX) && ty == grid.tileOf(t.maxY)) {
       const uint32_t tile = uint32_t(ty * grid.tilesX + tx);
-      bins.singleTile[i] = tile;
+      bins.tileOrCount[i] = tile;
       ++bins.offsets[size_t(tile) + 1];
       continue;
     }
@@ -76,14 +76,14 @@ void binChunk(const TileGrid& grid, const std::vector<PackedTriangle>& triangles
       ++bins.offsets[size_t(several) + 1];
       bins.severalTiles.push_back(uint32_t(several));
     });
-    bins.singleTile[i] = kSeveralTiles | uint32_t(bins.severalTiles.size() - before);
+    bins.tileOrCount[i] = kSeveralTiles | uint32_t(bins.severalTiles.size() - before);
   }
   for (int i = 0; i < tiles; ++i) bins.offsets[size_t(i) + 1] += bins.offsets[size_t(i)];
   bins.entries.resize(bins.offsets.back());
   std::vector<uint32_t> cursor(bins.offsets.begin(), bins.offsets.end() - 1);
   const uint32_t* several = bins.severalTiles.data();
   for (uint32_t i = 0; i < triangles.size(); ++i) {
-    const uint32_t tile = bins.singleTile[i];
+    const uint32_t tile = bins.tileOrCount[i];
     if (!(tile & kSeveralTiles)) {
       bins.entries[cursor[tile]++] = i;
       continue;

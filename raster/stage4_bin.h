@@ -40,11 +40,11 @@ struct ChunkBins {
   std::vector<uint32_t> entries;
   // Binning's own: each triangle's tile if its bounds lie in one, else
   // kSeveralTiles | how many tiles it touches, listed in severalTiles.
-  std::vector<uint32_t> singleTile;
+  std::vector<uint32_t> tileOrCount;
   std::vector<uint32_t> severalTiles;
 };
 
-// Set in ChunkBins::singleTile for a triangle whose bounds span tiles (tile
+// Set in ChunkBins::tileOrCount for a triangle whose bounds span tiles (tile
 // indices stay below it: kMaxFramebufferSide).
 inline constexpr uint32_t kSeveralTiles = 0x80000000u;
 

@@ -40,11 +40,11 @@ Render render(DrawCall call, int threads) {
 
 // Each compact vertex k at a scattered place of a larger array whose other
 // vertices are NaN, so that drawing any of them would show.
-Geometry scattered(const Geometry& compact, std::vector<uint32_t>& places) {
+Geometry scattered(const Geometry& compact) {
   std::mt19937 rng(7);
   std::set<uint32_t> taken;
   while (taken.size() < compact.clip.size()) taken.insert(rng() % kSparseVertices);
-  places.assign(taken.begin(), taken.end());
+  std::vector<uint32_t> places(taken.begin(), taken.end());
   std::shuffle(places.begin(), places.end(), rng);
   Geometry sparse;
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -83,8 +83,7 @@ uint32_t shaderInvocations(DrawCall call) {
 
 TEST(ReferencedVertices, SparseIndicesDrawAsTheirVerticesCompacted) {
   const Geometry compact = compactTriangles();
-  std::vector<uint32_t> places;
-  const Geometry sparse = scattered(compact, places);
+  const Geometry sparse = scattered(compact);
   ASSERT_LT(sparse.indices.size(), sparse.clip.size());
   for (const int threads : {1, 2}) {
     const Render expected = render(makeDraw(depthTested(), compact, nullptr, kVaryings), threads);
@@ -102,8 +101,7 @@ TEST(ReferencedVertices, SparseIndicesDrawAsTheirVerticesCompacted) {
 
 TEST(ReferencedVertices, OnlyNamedVerticesAreShaded) {
   const Geometry compact = compactTriangles();
-  std::vector<uint32_t> places;
-  Geometry sparse = scattered(compact, places);
+  Geometry sparse = scattered(compact);
   // Each named vertex named twice: the second triangle list repeats the first.
   const std::vector<uint32_t> once = sparse.indices;
   sparse.indices.insert(sparse.indices.end(), once.begin(), once.end());
