@@ -470,6 +470,7 @@ void renderTile(int tile, std::span<const DrawWork> draws, std::span<const uint3
   // passes, so that the trace shows each triangle's color.
   TileVisibility visibility(rect);
   TileDepthBounds depthBounds;
+  TileStencilSums stencilSums(rect);
   const bool fastPaths = !traced && !config.referencePath;
   // The tile's stored depths, fetched before its draws test them: its rows
   // lie a framebuffer's width apart, which the hardware prefetcher does not
@@ -489,6 +490,7 @@ void renderTile(int tile, std::span<const DrawWork> draws, std::span<const uint3
     if (!visibleOnly && w.paths.shades) visibility.shade(fb);
     const bool depthOnly = fastPaths && w.paths.depthOnly;
     const bool wrappingStencil = fastPaths && w.paths.wrappingStencil;
+    if (!wrappingStencil) stencilSums.apply(fb);
     for (size_t c = 0; c < w.chunkCount; ++c, ++bin) {
       // A tile's bins are scattered through memory, one per chunk of every
       // draw: fetch the bounds of a later one while this one is drawn.
@@ -502,7 +504,7 @@ void renderTile(int tile, std::span<const DrawWork> draws, std::span<const uint3
         continue;
       }
       if (wrappingStencil) {
-        rasterizeWrappingStencilBin(w.exec, chunk.triangles, bin, rect, &depthBounds, fb, stats);
+        rasterizeWrappingStencilBin(w.exec, chunk.triangles, bin, rect, &depthBounds, stencilSums, fb, stats);
         continue;
       }
       if (visibleOnly) {
@@ -530,6 +532,7 @@ void renderTile(int tile, std::span<const DrawWork> draws, std::span<const uint3
       }
     }
   }
+  stencilSums.apply(fb);
   visibility.shade(fb);
 }
 

@@ -8,9 +8,11 @@
 // Each covered pixel then goes through stage6 (per-fragment operations).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <vector>
 
 #include "raster/stage3_setup.h"
 
@@ -46,23 +48,47 @@ struct VisibilityRecord {
 };
 
 // Hierarchical depth for shadow volumes' stencil passes: the least and
-// greatest depth stored in a tile, found when a triangle first asks and
+// greatest depth stored in a tile and in each of its blocks of
+// kDepthBlock x kDepthBlock pixels, found when a triangle first asks and
 // forgotten before a draw that may write depth. A volume triangle whose
 // depths within the tile all lie on one side of that range passes (or
 // fails) the depth test at every pixel, so the stencil takes one step
 // everywhere without a depth per pixel. In the peer's box field 89 % of the
-// volume fragments are behind everything stored in their tile.
+// volume fragments are behind everything stored in their tile. Where the
+// tile's range does not decide, a triangle's rows in one row of blocks are
+// tested against the blocks they cross: that decides 68 to 75 % of the
+// fragments left (zdm2, the spheres, the box field), far from where the
+// volume crosses the stored surfaces.
 // (Implemented beside the pass that uses it, stage5_wrapping_stencil.cpp.)
+constexpr int kDepthBlock = 8;  // tiles are a multiple of it, so blocks align to the framebuffer
+
 class TileDepthBounds {
  public:
   void forget() { known_ = false; }
   // False when the tile holds a NaN (which every comparison fails, so no
   // range describes how fragments fare against it).
   bool find(const Framebuffer& fb, const TileRect& tile, float& least, float& greatest);
+  // The range of the blocks in the block row from pixel row y whose columns
+  // hold [x0, x1], after find() has returned true for the tile.
+  [[gnu::always_inline]] void findBlocks(const TileRect& tile, int y, int x0, int x1, float& least,
+                                         float& greatest) const {
+    const size_t row = size_t((y - tile.y0) / kDepthBlock) * size_t(blockColumns_);
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (int column = (x0 - tile.x0) / kDepthBlock; column <= (x1 - tile.x0) / kDepthBlock; ++column) {
+      lo = std::min(lo, blockLeast_[row + size_t(column)]);
+      hi = std::max(hi, blockGreatest_[row + size_t(column)]);
+    }
+    least = lo;
+    greatest = hi;
+  }
 
  private:
+  void measure(const Framebuffer& fb, const TileRect& tile);
+
   bool known_ = false, ordered_ = false;
   float least_ = 0.0f, greatest_ = 0.0f;
+  int blockColumns_ = 0;
+  std::vector<float> blockLeast_, blockGreatest_;  // block rows of blockColumns_
 };
 
 // The fast path: exact covered spans per row, and a specialised loop per
