@@ -3,7 +3,9 @@
 // both depth outcomes (INCR_WRAP, DECR_WRAP or KEEP), with the depth test on.
 // The triangle's rows are walked without a division per row (stage5_spans.h)
 // and, with the tile's depth bounds, a triangle that passes or fails the
-// depth test everywhere takes one stencil step everywhere.
+// depth test everywhere takes one stencil step everywhere (kept in the
+// tile's sums, below, under a full write mask); another triangle's rows of
+// 8 columns or more are first tested against the 8 x 8 blocks they cross.
 #pragma once
 
 #include <algorithm>
