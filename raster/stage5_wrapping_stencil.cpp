@@ -181,6 +181,21 @@ template <CompareFunc Func, bool WriteDepth>
   uint8_t* stencilRow = fb.stencil().data() + rowStart;
   float* depthRow = fb.depth().data() + rowStart;
   uint64_t passed = 0;
+  if (writeMask == 0xFF) {
+    // Under a full mask the op adds, and changes the value unless its step
+    // is zero.
+    for (int x = first; x <= last; ++x) {
+      const float depth = depthInRow(draw, t, row, x);
+      const float storedDepth = depthRow[x];
+      const bool pass = compare<float>(Func, depth, storedDepth);
+      const uint8_t step = uint8_t(failStep ^ ((passStep ^ failStep) & -uint8_t(pass)));
+      writes += step != 0;
+      stencilRow[x] = uint8_t(stencilRow[x] + step);
+      if constexpr (WriteDepth) depthRow[x] = pass ? depth : storedDepth;
+      passed += pass;
+    }
+    return passed;
+  }
   for (int x = first; x <= last; ++x) {
     const float depth = depthInRow(draw, t, row, x);
     const float storedDepth = depthRow[x];
