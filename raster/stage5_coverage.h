@@ -55,10 +55,10 @@ struct VisibilityRecord {
 // fails) the depth test at every pixel, so the stencil takes one step
 // everywhere without a depth per pixel. In the peer's box field 89 % of the
 // volume fragments are behind everything stored in their tile. Where the
-// tile's range does not decide, a triangle's rows in one row of blocks are
-// tested against the blocks they cross: that decides 68 to 75 % of the
-// fragments left (zdm2, the spheres, the box field), far from where the
-// volume crosses the stored surfaces.
+// tile's range does not decide, a row of at least 8 columns is tested
+// against the blocks it crosses: that decides 45 % of zdm2's fragments left
+// and 38 % of the box field's, away from where the volume crosses the
+// stored surfaces (the spheres' rows are 1.2 columns on average).
 // (Implemented beside the pass that uses it, stage5_wrapping_stencil.cpp.)
 constexpr int kDepthBlock = 8;  // tiles are a multiple of it, so blocks align to the framebuffer
 

@@ -51,8 +51,8 @@ class TileStencilSums {
 
  private:
   TileRect tile_;
-  int stride_;                      // the tile's width and one column past it
-  int rowsFrom_, rowsTo_;           // the rows that may hold steps
+  int stride_;                        // the tile's width and one column past it
+  int rowsFrom_, rowsTo_;             // the rows that may hold steps
   std::vector<uint8_t> differences_;  // the tile's rows of stride_
 };
 
