@@ -87,7 +87,7 @@ raster::FramebufferDesc gbufferDesc(int width, int height) {
 void drawGBuffer(raster::Rasterizer& rasterizer, raster::Framebuffer& gbuffer, std::span<const DrawItem> items,
                  const glm::mat4& clipFromWorld, const glm::vec3& eyeWorld, const StateAdjuster& adjust,
                  const ClipPlane& clipPlane) {
-  rasterizer.clear(gbuffer, {});
+  rasterizer.queueClear(gbuffer, {});
   drawSurfaces(rasterizer, gbuffer, items, clipFromWorld, eyeWorld, adjust, clipPlane);
 }
 

@@ -69,4 +69,9 @@ struct ClearValues {
   bool colorMask[4] = {true, true, true, true};
 };
 
+// glClear of the pixels [x0, x1) x [y0, y1): the whole framebuffer's clear
+// done one rectangle at a time (the rasterizer clears each tile as it draws
+// it, while the tile is in cache).
+void clearPixels(Framebuffer& target, const ClearValues& values, int x0, int y0, int x1, int y1);
+
 }  // namespace sl::raster

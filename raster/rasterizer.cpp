@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -220,6 +221,8 @@ struct Rasterizer::Impl {
   Framebuffer* target = nullptr;
   std::vector<DrawCall> queue;
   std::vector<DrawWork> work;  // reused by every finish()
+  // queueClear()'s, done by the next finish() in each tile before its draws.
+  std::optional<ClearValues> pendingClear;
 };
 
 Rasterizer::Rasterizer(const RasterConfig& config) : config_(config) {
@@ -450,12 +453,12 @@ class TileVisibility {
   VisibleRuns runs_;
 };
 
-// Stages 5 and 6 for one tile: it walks draws, chunks and bins in submission
-// order. Tiles are disjoint, so workers never touch the same pixel; only the
+// Stages 5 and 6 for one tile: a queued clear first, then it walks draws,
+// chunks and bins in submission order. Tiles are disjoint, so workers never touch the same pixel; only the
 // tile that holds the debug pixel writes to debugLog.
-void renderTile(int tile, std::span<const DrawWork> draws, std::span<const uint32_t* const> binOffsets,
-                const TileGrid& grid, Framebuffer& fb, const RasterConfig& config, uint64_t batch, RasterStats& stats,
-                std::vector<std::string>& debugLog) {
+void renderTile(int tile, const ClearValues* clear, std::span<const DrawWork> draws,
+                std::span<const uint32_t* const> binOffsets, const TileGrid& grid, Framebuffer& fb,
+                const RasterConfig& config, uint64_t batch, RasterStats& stats, std::vector<std::string>& debugLog) {
   const int tx = tile % grid.tilesX, ty = tile / grid.tilesX;
   const TileRect rect{tx * grid.tileSize, ty * grid.tileSize, std::min((tx + 1) * grid.tileSize, fb.width()),
                       std::min((ty + 1) * grid.tileSize, fb.height())};
@@ -472,10 +475,14 @@ void renderTile(int tile, std::span<const DrawWork> draws, std::span<const uint3
   TileDepthBounds depthBounds;
   TileStencilSums stencilSums(rect);
   const bool fastPaths = !traced && !config.referencePath;
+  // A queued clear, done while the tile's lines are in cache for its draws:
+  // one pass over the framebuffer's memory instead of two.
+  if (clear) clearPixels(fb, *clear, rect.x0, rect.y0, rect.x1, rect.y1);
+  const bool depthCleared = clear && clear->clearDepth && clear->depthWriteMask;
   // The tile's stored depths, fetched before its draws test them: its rows
   // lie a framebuffer's width apart, which the hardware prefetcher does not
   // follow, and the depth loops waited on their first loads of each row.
-  if (fb.hasDepth()) {
+  if (fb.hasDepth() && !depthCleared) {
     const float* depth = fb.depth().data();
     for (int y = rect.y0; y < rect.y1; ++y)
       for (int x = rect.x0; x < rect.x1; x += kFloatsPerLine) __builtin_prefetch(depth + fb.pixelIndex(x, y), 1);
@@ -539,8 +546,16 @@ void renderTile(int tile, std::span<const DrawWork> draws, std::span<const uint3
 }  // namespace
 
 void Rasterizer::finish() {
-  if (impl_->queue.empty()) return;
+  if (impl_->queue.empty() && !impl_->pendingClear) return;
   Framebuffer& fb = *impl_->target;
+  const std::optional<ClearValues> clear = impl_->pendingClear;
+  impl_->pendingClear.reset();
+  if (impl_->queue.empty()) {  // a clear alone: no batch, nothing traced
+    impl_->target = nullptr;
+    impl_->pool.parallelFor(size_t(fb.height()),
+                            [&](size_t y) { clearPixels(fb, *clear, 0, int(y), fb.width(), int(y) + 1); });
+    return;
+  }
   const TileGrid grid = makeTileGrid(fb.width(), fb.height(), config_.tileSize);
   const size_t drawCount = impl_->queue.size();
   freezeDraws(impl_->queue, fb, impl_->work);
@@ -557,7 +572,8 @@ void Rasterizer::finish() {
     for (size_t c = 0; c < w.chunkCount; ++c) binOffsets.push_back(w.chunks[c].bins.offsets.data());
   std::vector<TileStats> tileStats(size_t(grid.tileCount()));
   pool.parallelFor(size_t(grid.tileCount()), [&](size_t tile) {
-    renderTile(int(tile), draws, binOffsets, grid, fb, config_, batch_, tileStats[tile].stats, debugLog_);
+    renderTile(int(tile), clear ? &*clear : nullptr, draws, binOffsets, grid, fb, config_, batch_,
+               tileStats[tile].stats, debugLog_);
   });
   // Counters summed in a fixed order; then release the draws' shaders (and
   // what they captured).
@@ -572,34 +588,15 @@ void Rasterizer::parallelFor(int count, const std::function<void(int)>& body) {
   if (count > 0) impl_->pool.parallelFor(size_t(count), [&](size_t i) { body(int(i)); });
 }
 
-void Rasterizer::clear(Framebuffer& target, const ClearValues& values) {
+void Rasterizer::queueClear(Framebuffer& target, const ClearValues& values) {
   finish();
-  const int width = target.width();
-  const float depth = std::clamp(values.depth, 0.0f, 1.0f);
-  const bool wholeColor = values.colorMask[0] && values.colorMask[1] && values.colorMask[2] && values.colorMask[3];
-  impl_->pool.parallelFor(size_t(target.height()), [&](size_t row) {
-    const int y = int(row);
-    const size_t begin = target.pixelIndex(0, y), end = begin + size_t(width);
-    if (values.clearColor) {
-      for (int t = 0; t < target.colorTargetCount(); ++t) {
-        auto& plane = target.color(t);
-        if (wholeColor) {
-          std::fill(plane.begin() + long(begin), plane.begin() + long(end), values.color);
-          continue;
-        }
-        for (size_t i = begin; i < end; ++i)
-          for (int c = 0; c < 4; ++c)
-            if (values.colorMask[c]) plane[i][c] = values.color[c];
-      }
-    }
-    if (values.clearDepth && values.depthWriteMask && target.hasDepth())
-      std::fill(target.depth().begin() + long(begin), target.depth().begin() + long(end), depth);
-    if (values.clearStencil && target.hasStencil()) {
-      auto& s = target.stencil();
-      for (size_t i = begin; i < end; ++i)
-        s[i] = uint8_t((s[i] & ~values.stencilWriteMask) | (values.stencil & values.stencilWriteMask));
-    }
-  });
+  impl_->target = &target;
+  impl_->pendingClear = values;
+}
+
+void Rasterizer::clear(Framebuffer& target, const ClearValues& values) {
+  queueClear(target, values);
+  finish();
 }
 
 }  // namespace sl::raster

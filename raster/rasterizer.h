@@ -151,6 +151,11 @@ class Rasterizer {
   void finish();
   // Finishes queued draws, then clears the framebuffer (in parallel).
   void clear(Framebuffer& target, const ClearValues& values);
+  // Finishes queued draws, then queues a clear of `target` before the draws
+  // queued after it. Like a draw it is done by finish(): each tile is cleared
+  // as it is drawn, while its lines are in cache, where clear() writes the
+  // whole framebuffer and the draws then read it back from memory.
+  void queueClear(Framebuffer& target, const ClearValues& values);
 
   // Runs body(i) for i in [0, count) on this rasterizer's workers: for the
   // per-pixel CPU passes of techniques, so that they honour the thread

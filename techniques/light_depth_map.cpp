@@ -211,7 +211,7 @@ void renderLightDepthMap(RenderContext& context, std::span<const DrawItem> items
                                     : context.framebuffers.get("light-depth", {size, size, 0, true, false});
   raster::ClearValues clear;
   clear.color = glm::vec4(-1.0f);
-  rasterizer.clear(target, clear);
+  rasterizer.queueClear(target, clear);
   const glm::mat4 clipFromWorld = view.clipFromWorld;
   for (const DrawItem& item : items) {
     const MeshInstance& mesh = *item.mesh;

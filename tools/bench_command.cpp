@@ -92,8 +92,9 @@ int runBench(const BenchFlags& flags) {
       technique->render(context, request, parameters, frame);
     } else if (flags.pass == "depth" || flags.pass == "clear") {
       raster::Framebuffer& depthTarget = context.framebuffers.get("depth", {request.width, request.height, 0, true, false});
-      rasterizer.clear(depthTarget, {});
+      rasterizer.queueClear(depthTarget, {});
       if (flags.pass == "depth") drawDepthOnly(rasterizer, depthTarget, items, clipFromWorld, depthState);
+      rasterizer.finish();  // the clear alone, when no draw came
     } else if (flags.pass == "compute") {
       checksum = computeBound(rasterizer);
     } else {

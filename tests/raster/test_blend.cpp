@@ -7,6 +7,9 @@
 // with few bits, so every expected value is exact (tolerances.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+
 #include "raster_test_util.h"
 #include "tolerances.h"
 
@@ -308,6 +311,99 @@ TEST(Clear, FinishesQueuedDrawsFirst) {
   rast.clear(fb, v);  // the queued draw runs before the clear
   for (uint8_t st : fb.stencil()) EXPECT_EQ(st, 1);
   for (const glm::vec4& c : fb.color(0)) EXPECT_EQ(c, glm::vec4(0.5f));
+}
+
+// Rasterizer::queueClear: each tile is cleared before the draws queued after
+// the clear, the tiles they miss included, with the same bytes as clear()
+// and then the draws. The draws take the rasterizer's several paths: a
+// fragment shader, depth only, a wrapping stencil count and a run shader.
+TEST(Clear, QueuedClearGivesTheBytesOfClearThenDraws) {
+  const std::vector<glm::vec4> slanted = {{-1, -1, -1, 1}, {1.5f, -1, 0.5f, 1}, {-1, 1.2f, 0.2f, 1}};
+  const std::vector<glm::vec4> facing = {{-0.2f, -0.8f, -0.6f, 1}, {0.9f, 0.9f, 0.6f, 1}, {0.9f, -0.8f, 0.0f, 1}};
+  auto render = [&](int threads, int tileSize, bool queued) {
+    Rasterizer rast(RasterConfig{threads, tileSize});
+    Framebuffer fb = makeFramebuffer(40, 24, 2);
+    clearAll(rast, fb, kDst, 0.625f, 0xA5);
+    ClearValues v;
+    v.color = kSrc;
+    v.colorMask[1] = false;
+    v.depth = 0.25f;
+    v.stencil = 0x3C;
+    v.stencilWriteMask = 0x0F;
+    if (queued) {
+      rast.queueClear(fb, v);
+    } else {
+      rast.clear(fb, v);
+    }
+    RenderState shaded = countingState();
+    shaded.depth.testEnabled = true;
+    shaded.stencil.front.depthFail = shaded.stencil.back.depthFail = StencilOp::DecrWrap;
+    submitTriangles(rast, fb, shaded, slanted, glm::vec4(0.5f));
+    RenderState depthOnly = depthRecordingState();
+    depthOnly.depth.func = CompareFunc::Less;
+    depthOnly.colorMask = {false, false, false, false};
+    Geometry g;
+    g.clip = facing;
+    rast.draw(fb, makeDraw(depthOnly, std::move(g), {}));
+    RenderState counting = countingState();
+    counting.depth.testEnabled = true;
+    counting.depth.writeMask = false;
+    counting.stencil.front.depthPass = counting.stencil.back.depthPass = StencilOp::Keep;
+    counting.stencil.front.depthFail = counting.stencil.back.depthFail = StencilOp::IncrWrap;
+    counting.colorMask = {false, false, false, false};
+    Geometry h;
+    h.clip = slanted;
+    rast.draw(fb, makeDraw(counting, std::move(h), {}));
+    RenderState visible;
+    visible.depth.testEnabled = true;
+    visible.depth.func = CompareFunc::LessEqual;
+    Geometry r;
+    r.clip = fullScreenTriangle(true, -0.4f);
+    DrawCall run = makeDraw(visible, std::move(r), {});
+    run.runShader = [](const FragmentRun& in, FragmentRunOut& out) {
+      for (int i = 0; i < in.count; ++i) out.color[0][i] = glm::vec4(float(in.x[i]), float(in.y[i]), 0.0f, 1.0f);
+    };
+    rast.draw(fb, std::move(run));
+    rast.finish();
+    return fb;
+  };
+  const Framebuffer expected = render(1, 8, false);
+  for (const int threads : {1, 3}) {
+    for (const int tileSize : {8, 16, 64}) {
+      const Framebuffer fb = render(threads, tileSize, true);
+      const std::string where = std::to_string(threads) + " threads, tile " + std::to_string(tileSize);
+      EXPECT_EQ(fb.depth(), expected.depth()) << where;
+      EXPECT_EQ(fb.stencil(), expected.stencil()) << where;
+      for (int t = 0; t < 2; ++t) EXPECT_EQ(fb.color(t), expected.color(t)) << where << ", target " << t;
+    }
+  }
+  // The draws saw the cleared values: their stencil steps from the masked
+  // clear's 0xAC where they reached the pixel, and both values are present.
+  const auto& stencil = expected.stencil();
+  EXPECT_NE(std::count(stencil.begin(), stencil.end(), uint8_t(0xAC)), 0);
+  EXPECT_NE(std::count(stencil.begin(), stencil.end(), uint8_t(0xAC)), std::ptrdiff_t(stencil.size()));
+}
+
+// A queued clear alone is done by finish(), or by a draw into another
+// framebuffer, which finishes what is queued first.
+TEST(Clear, QueuedClearIsDoneByFinishOrAnotherTarget) {
+  Rasterizer rast(RasterConfig{2, 8});
+  Framebuffer fb = prefilled(rast);
+  Framebuffer other = makeFramebuffer(8, 8);
+  ClearValues v;
+  v.color = kSrc;
+  v.depth = 0.25f;
+  v.stencil = 0x3C;
+  rast.queueClear(fb, v);
+  rast.finish();
+  for (const glm::vec4& c : fb.color(1)) EXPECT_EQ(c, kSrc);
+  for (float d : fb.depth()) EXPECT_EQ(d, 0.25f);
+  for (uint8_t s : fb.stencil()) EXPECT_EQ(s, 0x3C);
+  v.depth = 0.75f;
+  rast.queueClear(fb, v);
+  drawTriangles(rast, other, countingState(), fullScreenTriangle());
+  for (float d : fb.depth()) EXPECT_EQ(d, 0.75f);
+  for (uint8_t s : other.stencil()) EXPECT_EQ(s, 1);
 }
 
 }  // namespace

@@ -83,7 +83,7 @@ ShadowlabSide::ShadowlabSide(const Inputs& inputs, int threads)
 }
 
 void ShadowlabSide::runDepth() {
-  rasterizer_.clear(mapTarget_, {});
+  rasterizer_.queueClear(mapTarget_, {});
   drawDepthOnly(rasterizer_, mapTarget_, in_.items, in_.lightView.clipFromWorld, depthPassState());
 }
 
@@ -95,7 +95,7 @@ void ShadowlabSide::prepareCamera() {
 }
 
 void ShadowlabSide::runCamera() {
-  rasterizer_.clear(cameraTarget_, {});
+  rasterizer_.queueClear(cameraTarget_, {});
   const glm::mat4 cameraClipFromWorld = in_.cameraClipFromWorld, lightClipFromWorld = in_.lightView.clipFromWorld;
   const glm::vec4 lightVector = in_.lightVector;
   for (const DrawItem& item : in_.items) {
@@ -124,7 +124,7 @@ void ShadowlabSide::runCamera() {
 }
 
 void ShadowlabSide::prepareStencil() {
-  rasterizer_.clear(stencilTarget_, {});
+  rasterizer_.queueClear(stencilTarget_, {});
   const glm::mat4 clipFromWorld = in_.cameraClipFromWorld;
   for (const DrawItem& item : in_.items) {
     const MeshInstance& mesh = *item.mesh;
@@ -144,7 +144,7 @@ void ShadowlabSide::prepareStencil() {
 void ShadowlabSide::runStencil() {
   raster::ClearValues clear;
   clear.clearColor = clear.clearDepth = false;
-  rasterizer_.clear(stencilTarget_, clear);
+  rasterizer_.queueClear(stencilTarget_, clear);
   const volumes::VolumeGeometry& geometry = in_.volumes;
   const glm::mat4 clipFromWorld = in_.cameraClipFromWorld;
   const float eyePlaneW = in_.eyePlaneW;
