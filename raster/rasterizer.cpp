@@ -378,15 +378,34 @@ TriangleVaryings varyingsOf(const DrawWork& work, const Chunk& chunk, const Setu
 
 // Visible-only shading's record of a tile (stage5_coverage.h): the triangles
 // tested so far, and per pixel the one whose fragment passed last.
+// Its buffers, which each worker keeps from one tile to the next: allocating
+// and zeroing them per tile showed in the camera passes' profiles.
+struct VisibilityScratch {
+  struct Recorded {
+    const DrawWork* work;
+    const Chunk* chunk;
+    uint32_t index;  // in the chunk's triangles
+  };
+  std::vector<Recorded> triangles;  // tested since the last shade, in order
+  std::vector<int32_t> winners;     // the tile's pixels row by row; kNone where no fragment passed
+  std::vector<uint32_t> start, next;
+  std::vector<int32_t> x, y;
+};
+
 class TileVisibility {
  public:
-  explicit TileVisibility(const TileRect& rect) : rect_(rect), width_(rect.x1 - rect.x0) {}
+  TileVisibility(const TileRect& rect, VisibilityScratch& scratch)
+      : rect_(rect), width_(rect.x1 - rect.x0), scratch_(scratch) {
+    triangles_.clear();  // (left by a tile whose draw threw)
+  }
 
   // Tests the triangles of a tile's bin of one chunk and records them.
   void testBin(const DrawWork& work, const Chunk& chunk, std::span<const uint32_t> entries, Framebuffer& fb,
                RasterStats& stats) {
-    if (winners_.empty()) winners_.assign(size_t(width_) * size_t(rect_.y1 - rect_.y0), kNone);
-    const VisibilityRecord record{winners_.data(), int32_t(triangles_.size())};
+    std::vector<int32_t>& winners = scratch_.winners;
+    if (!recording_) winners.assign(size_t(width_) * size_t(rect_.y1 - rect_.y0), kNone);
+    recording_ = true;
+    const VisibilityRecord record{winners.data(), int32_t(triangles_.size())};
     testVisibilityBin(work.exec, chunk.triangles, entries, rect_, fb, stats, record);
     for (const uint32_t index : entries) triangles_.push_back({&work, &chunk, index});
   }
@@ -407,15 +426,23 @@ class TileVisibility {
           __builtin_prefetch(color + fb.pixelIndex(column, row), 1);
     }
     // Counting sort of the pixels by winner.
-    std::vector<uint32_t> start(triangles_.size() + 1, 0);
-    for (const int32_t w : winners_)
+    const std::vector<int32_t>& winners = scratch_.winners;
+    std::vector<uint32_t>& start = scratch_.start;
+    std::vector<uint32_t>& next = scratch_.next;
+    std::vector<int32_t>& x = scratch_.x;
+    std::vector<int32_t>& y = scratch_.y;
+    start.assign(triangles_.size() + 1, 0);
+    for (const int32_t w : winners)
       if (w != kNone) ++start[size_t(w) + 1];
     for (size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
-    std::vector<int32_t> x(start.back()), y(start.back());
-    std::vector<uint32_t> next(start.begin(), start.end() - 1);
+    if (x.size() < start.back()) {
+      x.resize(start.back());
+      y.resize(start.back());
+    }
+    next.assign(start.begin(), start.end() - 1);
     for (int row = rect_.y0, p = 0; row < rect_.y1; ++row) {
       for (int column = rect_.x0; column < rect_.x1; ++column, ++p) {
-        const int32_t w = winners_[size_t(p)];
+        const int32_t w = winners[size_t(p)];
         if (w == kNone) continue;
         const uint32_t k = next[size_t(w)]++;
         x[k] = column;
@@ -436,20 +463,17 @@ class TileVisibility {
     }
     runs_.flush(fb);
     triangles_.clear();
-    std::fill(winners_.begin(), winners_.end(), kNone);
+    recording_ = false;
   }
 
  private:
   static constexpr int32_t kNone = -1;
-  struct Recorded {
-    const DrawWork* work;
-    const Chunk* chunk;
-    uint32_t index;  // in the chunk's triangles
-  };
+  using Recorded = VisibilityScratch::Recorded;
   TileRect rect_;
   int width_;
-  std::vector<int32_t> winners_;  // the tile's pixels row by row; kNone where no fragment passed
-  std::vector<Recorded> triangles_;
+  VisibilityScratch& scratch_;
+  bool recording_ = false;  // the winners hold this tile's, since the last shade
+  std::vector<Recorded>& triangles_ = scratch_.triangles;
   VisibleRuns runs_;
 };
 
@@ -471,7 +495,8 @@ void renderTile(int tile, const ClearValues* clear, std::span<const DrawWork> dr
   }
   // The traced tile and the reference path shade every fragment as it
   // passes, so that the trace shows each triangle's color.
-  TileVisibility visibility(rect);
+  thread_local VisibilityScratch visibilityScratch;
+  TileVisibility visibility(rect, visibilityScratch);
   TileDepthBounds depthBounds;
   TileStencilSums stencilSums(rect);
   const bool fastPaths = !traced && !config.referencePath;

@@ -392,10 +392,15 @@ void shadeRun(const DrawCall& call, const FragmentRun& run, Framebuffer& fb) {
   }
   call.runShader(run, out);
   for (int target = 0; target < targets; ++target) {
+    glm::vec4* plane = fb.color(target).data();
+    const glm::vec4* color = colors[target];
+    if (plainWrite) {
+      for (int k = 0; k < run.count; ++k) plane[fb.pixelIndex(run.x[k], run.y[k])] = color[k];
+      continue;
+    }
     for (int k = 0; k < run.count; ++k) {
-      glm::vec4& dst = fb.color(target)[fb.pixelIndex(run.x[k], run.y[k])];
-      const glm::vec4& color = colors[target][k];
-      dst = plainWrite ? color : applyColorMask(state.colorMask, blend(state.blend, color, dst), dst);
+      glm::vec4& dst = plane[fb.pixelIndex(run.x[k], run.y[k])];
+      dst = applyColorMask(state.colorMask, blend(state.blend, color[k], dst), dst);
     }
   }
 }
