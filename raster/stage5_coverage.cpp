@@ -547,6 +547,23 @@ void shadeVisible(const DrawExecution& draw, const SetupTriangle& t, const Trian
   }
 }
 
+namespace {
+// A triangle's won pixels into a run's arrays: their positions, depths,
+// facing and primitive id, as sweeps that vectorise.
+SL_SIMD_CLONES
+void gatherRunFragments(const DrawExecution& draw, const SetupTriangle& t, const int32_t* __restrict x,
+                        const int32_t* __restrict y, int count, int32_t* __restrict xs, int32_t* __restrict ys,
+                        float* __restrict depth, bool* __restrict frontFacing, uint32_t* __restrict primitiveId) {
+  for (int k = 0; k < count; ++k) {
+    xs[k] = x[k];
+    ys[k] = y[k];
+    depth[k] = depthInRow(draw, t, rowDepth(t, y[k]), x[k]);
+  }
+  for (int k = 0; k < count; ++k) frontFacing[k] = t.frontFacing;
+  for (int k = 0; k < count; ++k) primitiveId[k] = t.primitiveId;
+}
+}  // namespace
+
 void VisibleRuns::add(const DrawExecution& draw, const SetupTriangle& t, const TriangleVaryings& triangleVaryings,
                       const int32_t* x, const int32_t* y, int count, Framebuffer& fb) {
   if (call_ != draw.call) flush(fb);
@@ -556,13 +573,8 @@ void VisibleRuns::add(const DrawExecution& draw, const SetupTriangle& t, const T
     const int added = std::min(kCapacity - count_, count - start);
     int32_t* xs = x_ + count_;
     int32_t* ys = y_ + count_;
-    for (int k = 0; k < added; ++k) {
-      xs[k] = x[start + k];
-      ys[k] = y[start + k];
-      depth_[count_ + k] = fragmentDepth(draw, t, xs[k], ys[k]);
-    }
-    std::fill_n(frontFacing_ + count_, added, t.frontFacing);
-    std::fill_n(primitiveId_ + count_, added, t.primitiveId);
+    gatherRunFragments(draw, t, x + start, y + start, added, xs, ys, depth_ + count_, frontFacing_ + count_,
+                       primitiveId_ + count_);
     BatchWeights w;
     batchWeights(t, xs, ys, added, w);
     interpolateRows(w, triangleVaryings, draw.call->varyingCount, added, varyings_ + count_, kCapacity);
