@@ -531,6 +531,9 @@ void renderTile(int tile, const ClearValues* clear, std::span<const DrawWork> dr
       const uint32_t end = chunk.bins.offsets[size_t(tile) + 1];
       const std::span<const uint32_t> bin(chunk.bins.entries.data() + chunk.bins.offsets[size_t(tile)],
                                           chunk.bins.entries.data() + end);
+      // Most of a tile's bins are empty where a scene has many small draws
+      // (the box field's 146 draws per tile).
+      if (bin.empty()) continue;
       if (depthOnly) {
         rasterizeDepthOnlyBin(w.exec, chunk.triangles, bin, rect, fb, stats);
         continue;

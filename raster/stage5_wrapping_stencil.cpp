@@ -393,7 +393,7 @@ void rasterizeWrappingStencilBin(const DrawExecution& draw, std::span<const Pack
            front.value(), back.value(), fb, stats);
 }
 
-void TileStencilSums::apply(Framebuffer& fb) {
+void TileStencilSums::applyRows(Framebuffer& fb) {
   for (int y = rowsFrom_; y <= rowsTo_; ++y) {
     uint8_t* differences = differences_.data() + size_t(y - tile_.y0) * size_t(stride_);
     uint8_t* stencilRow = fb.stencil().data() + fb.pixelIndex(tile_.x0, y);

@@ -46,10 +46,15 @@ class TileStencilSums {
     row[last + 1] = uint8_t(row[last + 1] - step);
   }
 
-  // Adds the kept steps to the stencil and forgets them.
-  void apply(Framebuffer& fb);
+  // Adds the kept steps to the stencil and forgets them (inline: it is called
+  // before every other draw in every tile, nearly always with none kept).
+  void apply(Framebuffer& fb) {
+    if (rowsFrom_ <= rowsTo_) applyRows(fb);
+  }
 
  private:
+  void applyRows(Framebuffer& fb);
+
   TileRect tile_;
   int stride_;                        // the tile's width and one column past it
   int rowsFrom_, rowsTo_;             // the rows that may hold steps
