@@ -376,10 +376,9 @@ TriangleVaryings varyingsOf(const DrawWork& work, const Chunk& chunk, const Setu
   return varyings;
 }
 
-// Visible-only shading's record of a tile (stage5_coverage.h): the triangles
-// tested so far, and per pixel the one whose fragment passed last.
-// Its buffers, which each worker keeps from one tile to the next: allocating
-// and zeroing them per tile showed in the camera passes' profiles.
+// TileVisibility's buffers, which each worker keeps from one tile to the
+// next: allocating and zeroing them per tile showed in the camera passes'
+// profiles.
 struct VisibilityScratch {
   struct Recorded {
     const DrawWork* work;
@@ -392,6 +391,8 @@ struct VisibilityScratch {
   std::vector<int32_t> x, y;
 };
 
+// Visible-only shading's record of a tile (stage5_coverage.h): the triangles
+// tested so far, and per pixel the one whose fragment passed last.
 class TileVisibility {
  public:
   TileVisibility(const TileRect& rect, VisibilityScratch& scratch)
@@ -478,8 +479,9 @@ class TileVisibility {
 };
 
 // Stages 5 and 6 for one tile: a queued clear first, then it walks draws,
-// chunks and bins in submission order. Tiles are disjoint, so workers never touch the same pixel; only the
-// tile that holds the debug pixel writes to debugLog.
+// chunks and bins in submission order. Tiles are disjoint, so workers never
+// touch the same pixel; only the tile that holds the debug pixel writes to
+// debugLog.
 void renderTile(int tile, const ClearValues* clear, std::span<const DrawWork> draws,
                 std::span<const uint32_t* const> binOffsets, const TileGrid& grid, Framebuffer& fb,
                 const RasterConfig& config, uint64_t batch, RasterStats& stats, std::vector<std::string>& debugLog) {
