@@ -127,6 +127,7 @@ struct EdgeWalk {
 // triangles of 2.5 fragments each: 80 against 91 ms; 8 columns were slower
 // than 4 (88 ms).
 constexpr int kNarrowColumns = 4;
+static_assert(kNarrowColumns == 4, "the lane constants below list four lanes");
 
 // Calls row(y, inside) for each row of [ya, yb] of a triangle at most
 // kNarrowColumns wide within [xa, xb], where bit k of `inside` says whether
@@ -135,18 +136,20 @@ constexpr int kNarrowColumns = 4;
 template <class Row>
 [[gnu::always_inline]] inline void forEachNarrowRow(const SetupTriangle& t, int start, int xa, int xb, int ya, int yb,
                                                     Row&& row) {
-  int64_t rowStart[3];
-  for (int i = 0; i < 3; ++i) rowStart[i] = biasedEdge(t, i, start, ya);
+  // Each edge's values at the window's columns, one lane a column.
+  using EdgeLanes = int64_t __attribute__((vector_size(8 * kNarrowColumns)));
+  using SignLanes = uint64_t __attribute__((vector_size(8 * kNarrowColumns)));
+  const EdgeLanes lanes = {0, 1, 2, 3};
+  EdgeLanes edge[3];
+  for (int i = 0; i < 3; ++i) edge[i] = biasedEdge(t, i, start, ya) + t.stepX[i] * lanes;
   const unsigned columns = ((1u << (xb - xa + 1)) - 1) << (xa - start);
   for (int y = ya; y <= yb; ++y) {
-    unsigned inside = 0;
-    for (int k = 0; k < kNarrowColumns; ++k) {
-      const int64_t anyEdge = (rowStart[0] + t.stepX[0] * k) | (rowStart[1] + t.stepX[1] * k) |
-                              (rowStart[2] + t.stepX[2] * k);
-      inside |= unsigned(anyEdge >= 0) << k;
-    }
+    // A centre is inside when no edge value is negative: the ORed values'
+    // sign bits, lane k to bit k.
+    const SignLanes outside = SignLanes(edge[0] | edge[1] | edge[2]) >> 63;
+    const unsigned inside = ~unsigned(outside[0] | outside[1] << 1 | outside[2] << 2 | outside[3] << 3);
     row(y, inside & columns);
-    for (int i = 0; i < 3; ++i) rowStart[i] += t.stepY[i];
+    for (int i = 0; i < 3; ++i) edge[i] += t.stepY[i];
   }
 }
 
@@ -173,7 +176,6 @@ template <class Span>
 // A narrow row's lanes, column start + k in lane k.
 using DepthLanes = float __attribute__((vector_size(4 * kNarrowColumns)));
 using LaneMask = int32_t __attribute__((vector_size(4 * kNarrowColumns)));
-static_assert(kNarrowColumns == 4, "the lane constants below list four lanes");
 
 // Lane k all ones where bit k of `bits` is set.
 [[gnu::always_inline]] inline LaneMask laneMask(unsigned bits) {
