@@ -260,21 +260,32 @@ void visibilityBin(const DrawExecution& draw, const PackedTriangle* triangles, c
     const int32_t id = record.id + int32_t(e);
     const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
     const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
-    const int start = narrowWindowStart(xa, tile);
+    // A row of a window of columns from `from` as one vector, as in the
+    // depth-only pass.
+    auto windowRow = [&](int from, int y, auto inside) {
+      using Mask = decltype(inside);
+      constexpr int kLanes = sizeof(Mask) / sizeof(int32_t);
+      Mask pass = inside;
+      if constexpr (readsDepth) pass = depthTestLanes<kLanes, Func, WriteDepth>(draw, t, fb, from, y, inside);
+      int32_t* winners = record.tileWinners + size_t(y - tile.y0) * tileWidth + size_t(from - tile.x0);
+      Mask winner;
+      std::memcpy(&winner, winners, sizeof winner);
+      winner = pass ? Mask{} + id : winner;
+      std::memcpy(winners, &winner, sizeof winner);
+      covered += setLanes(inside);
+      passed += setLanes(pass);
+    };
+    const int start = windowStart<kNarrowColumns>(xa, tile);
     if (xb - xa < kNarrowColumns && start >= 0) {
-      // Each row one vector of kNarrowColumns lanes, as in the depth-only pass.
-      forEachNarrowRow(t, start, xa, xb, ya, yb, [&](int y, unsigned inside) {
-        LaneMask pass = laneMask(inside);
-        if constexpr (readsDepth) pass = depthTestWindow<Func, WriteDepth>(draw, t, fb, start, y, inside);
-        int32_t* winners = record.tileWinners + size_t(y - tile.y0) * tileWidth + size_t(start - tile.x0);
-        LaneMask winner;
-        std::memcpy(&winner, winners, sizeof winner);
-        winner = pass ? LaneMask{} + id : winner;
-        std::memcpy(winners, &winner, sizeof winner);
-        covered += uint32_t(std::popcount(inside));
-        passed += setLanes(pass);
-      });
+      forEachNarrowRow(t, start, xa, xb, ya, yb,
+                       [&](int y, unsigned inside) { windowRow(start, y, laneMask(inside)); });
       continue;
+    }
+    if (xb - xa < kWindowColumns) {
+      using Mask = WindowLanes<kWindowColumns>::Mask;
+      const int from = windowStart<kWindowColumns>(xa, tile);
+      auto row = [&](int y, Mask inside) { windowRow(from, y, inside); };
+      if (from >= 0 && forEachWindowRow<kWindowColumns>(t, from, xa, xb, ya, yb, row)) continue;
     }
     forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
       covered += uint64_t(last - first + 1);

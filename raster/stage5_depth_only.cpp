@@ -32,7 +32,7 @@ template <CompareFunc Func, bool WriteDepth>
 }
 
 // A narrow depth-only triangle's rows, each as one vector of
-// kNarrowColumns lanes from `start` (narrowWindowStart): no loop over a
+// kNarrowColumns lanes from `start` (windowStart): no loop over a
 // row's one to four fragments, whose varying count the branch predictor
 // kept missing.
 template <CompareFunc Func, bool WriteDepth>
@@ -41,7 +41,7 @@ template <CompareFunc Func, bool WriteDepth>
                                                        uint64_t& covered, uint64_t& passed) {
   LaneMask passes = {};  // minus each lane's passes: summed once per triangle, not per row
   forEachNarrowRow(t, start, xa, xb, ya, yb, [&](int y, unsigned inside) {
-    passes += depthTestWindow<Func, WriteDepth>(draw, t, fb, start, y, inside);
+    passes += depthTestLanes<kNarrowColumns, Func, WriteDepth>(draw, t, fb, start, y, laneMask(inside));
     covered += uint32_t(std::popcount(inside));
   });
   passed += setLanes(passes);
@@ -54,10 +54,24 @@ template <CompareFunc Func, bool WriteDepth>
 [[gnu::always_inline]] inline void depthOnlyFragments(const DrawExecution& draw, const SetupTriangle& t,
                                                       const TileRect& tile, int xa, int xb, int ya, int yb,
                                                       Framebuffer& fb, uint64_t& covered, uint64_t& passed) {
-  const int start = narrowWindowStart(xa, tile);
+  const int start = windowStart<kNarrowColumns>(xa, tile);
   if (xb - xa < kNarrowColumns && start >= 0) {
     depthOnlyNarrowRows<Func, WriteDepth>(draw, t, start, xa, xb, ya, yb, fb, covered, passed);
     return;
+  }
+  if (xb - xa < kWindowColumns) {
+    using Mask = WindowLanes<kWindowColumns>::Mask;
+    const int from = windowStart<kWindowColumns>(xa, tile);
+    Mask covers = {}, passes = {};  // minus each lane's counts, summed once per triangle
+    auto row = [&](int y, Mask inside) {
+      covers += inside;
+      passes += depthTestLanes<kWindowColumns, Func, WriteDepth>(draw, t, fb, from, y, inside);
+    };
+    if (from >= 0 && forEachWindowRow<kWindowColumns>(t, from, xa, xb, ya, yb, row)) {
+      covered += setLanes(covers);
+      passed += setLanes(passes);
+      return;
+    }
   }
   float* depth = fb.depth().data();
   forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {

@@ -163,19 +163,37 @@ template <class Span>
   });
 }
 
-// The window of kNarrowColumns columns that a narrow triangle's rows are
-// tested in as vectors: from xa, or nearer the tile's left edge where the
-// tile ends first, so that it stays within the tile (whose pixels are this
-// worker's alone). -1 when the tile is narrower than the window (the last
-// column of tiles of a framebuffer may be).
-[[gnu::always_inline]] inline int narrowWindowStart(int xa, const TileRect& tile) {
-  if (tile.x1 - tile.x0 < kNarrowColumns) return -1;
-  return std::min(xa, tile.x1 - kNarrowColumns);
+// The window of N columns that a narrow triangle's rows are tested in as
+// vectors: from xa, or nearer the tile's left edge where the tile ends
+// first, so that it stays within the tile (whose pixels are this worker's
+// alone). -1 when the tile is narrower than the window (the last column of
+// tiles of a framebuffer may be).
+template <int N>
+[[gnu::always_inline]] inline int windowStart(int xa, const TileRect& tile) {
+  if (tile.x1 - tile.x0 < N) return -1;
+  return std::min(xa, tile.x1 - N);
 }
 
-// A narrow row's lanes, column start + k in lane k.
-using DepthLanes = float __attribute__((vector_size(4 * kNarrowColumns)));
-using LaneMask = int32_t __attribute__((vector_size(4 * kNarrowColumns)));
+// Vectors over a window of N columns from a column `start`, column
+// start + k in lane k. Written out for each N: GCC ignores vector_size in a
+// template's dependent type.
+template <int N>
+struct WindowLanes;
+#define SL_WINDOW_LANES(N)                                                         \
+  template <>                                                                      \
+  struct WindowLanes<N> {                                                          \
+    using Mask = int32_t __attribute__((vector_size(4 * (N))));                    \
+    using Depths = float __attribute__((vector_size(4 * (N))));                    \
+    using Doubles = double __attribute__((vector_size(8 * (N))));                  \
+    using Edges = uint32_t __attribute__((vector_size(4 * (N)))); /* mod 2^32 */ \
+  }
+SL_WINDOW_LANES(4);
+SL_WINDOW_LANES(8);
+#undef SL_WINDOW_LANES
+
+// A narrow row's lanes.
+using DepthLanes = WindowLanes<kNarrowColumns>::Depths;
+using LaneMask = WindowLanes<kNarrowColumns>::Mask;
 
 // Lane k all ones where bit k of `bits` is set.
 [[gnu::always_inline]] inline LaneMask laneMask(unsigned bits) {
@@ -185,35 +203,42 @@ using LaneMask = int32_t __attribute__((vector_size(4 * kNarrowColumns)));
 
 // How many lanes of a mask are set; of a sum of masks, how many lanes were
 // set in all of them together.
-[[gnu::always_inline]] inline uint32_t setLanes(LaneMask mask) {
-  return uint32_t(-(mask[0] + mask[1] + mask[2] + mask[3]));
+template <class Mask>
+[[gnu::always_inline]] inline uint32_t setLanes(Mask mask) {
+  int32_t sum = 0;
+  for (size_t k = 0; k < sizeof mask / sizeof sum; ++k) sum += mask[k];
+  return uint32_t(-sum);
 }
 
 // std::clamp lane by lane: lo where v < lo, else hi where hi < v, else v.
-[[gnu::always_inline]] inline DepthLanes clampLanes(DepthLanes v, DepthLanes lo, DepthLanes hi) {
-  const DepthLanes belowHi = hi < v ? hi : v;
+template <class Depths>
+[[gnu::always_inline]] inline Depths clampLanes(Depths v, Depths lo, Depths hi) {
+  const Depths belowHi = hi < v ? hi : v;
   return v < lo ? lo : belowHi;
 }
 
 // depthInRow at the columns start + k, lane by lane the same IEEE operations
 // in the same order (clampDepth's clamps as selects that keep a NaN, as
 // std::clamp does).
-[[gnu::always_inline]] inline DepthLanes depthsInRow(const DrawExecution& draw, const SetupTriangle& t, double row,
-                                                     int start) {
-  using Doubles = double __attribute__((vector_size(8 * kNarrowColumns)));
-  const double x = start;
-  const Doubles columns = {x, x + 1.0, x + 2.0, x + 3.0};  // exact
-  const Doubles plane = row + t.dDepthDx * ((columns + double(kPixelCenterOffset)) - t.x0);
-  const DepthLanes depth = __builtin_convertvector(plane, DepthLanes);
-  const DepthLanes clamped = clampLanes(depth, DepthLanes{} + draw.depthClampMin, DepthLanes{} + draw.depthClampMax);
-  return clampLanes(clamped, DepthLanes{}, DepthLanes{} + 1.0f);
+template <int N = kNarrowColumns>
+[[gnu::always_inline]] inline typename WindowLanes<N>::Depths depthsInRow(const DrawExecution& draw,
+                                                                          const SetupTriangle& t, double row,
+                                                                          int start) {
+  using Depths = typename WindowLanes<N>::Depths;
+  typename WindowLanes<N>::Doubles columns;
+  for (int k = 0; k < N; ++k) columns[k] = double(start) + double(k);  // exact
+  const auto plane = row + t.dDepthDx * ((columns + double(kPixelCenterOffset)) - t.x0);
+  const Depths depth = __builtin_convertvector(plane, Depths);
+  const Depths clamped = clampLanes(depth, Depths{} + draw.depthClampMin, Depths{} + draw.depthClampMax);
+  return clampLanes(clamped, Depths{}, Depths{} + 1.0f);
 }
 
 // compare() lane by lane.
-template <CompareFunc Func>
-[[gnu::always_inline]] inline LaneMask compareLanes(DepthLanes incoming, DepthLanes stored) {
+template <CompareFunc Func, class Depths>
+[[gnu::always_inline]] inline auto compareLanes(Depths incoming, Depths stored) {
+  using Mask = decltype(incoming < stored);
   switch (Func) {
-    case CompareFunc::Never: return LaneMask{};
+    case CompareFunc::Never: return Mask{};
     case CompareFunc::Less: return incoming < stored;
     case CompareFunc::Equal: return incoming == stored;
     case CompareFunc::LessEqual: return incoming <= stored;
@@ -222,26 +247,68 @@ template <CompareFunc Func>
     case CompareFunc::GreaterEqual: return incoming >= stored;
     case CompareFunc::Always: break;
   }
-  return LaneMask{} - 1;
+  return Mask{} - 1;
 }
 
-// The depth test of one narrow row as a vector: the window of
-// kNarrowColumns columns from `start` (narrowWindowStart), its covered
-// columns in `inside`. Returns the covered lanes that pass; with WriteDepth
-// their depths are written, and the other lanes store back what they read.
-template <CompareFunc Func, bool WriteDepth>
-[[gnu::always_inline]] inline LaneMask depthTestWindow(const DrawExecution& draw, const SetupTriangle& t,
-                                                       Framebuffer& fb, int start, int y, unsigned inside) {
+// The depth test of one row of a window of N columns from `start`, its
+// covered columns the lanes of `inside`. Returns the covered lanes that
+// pass; with WriteDepth their depths are written, and the other lanes store
+// back what they read (the window lies in the worker's tile).
+template <int N, CompareFunc Func, bool WriteDepth>
+[[gnu::always_inline]] inline typename WindowLanes<N>::Mask depthTestLanes(const DrawExecution& draw,
+                                                                           const SetupTriangle& t, Framebuffer& fb,
+                                                                           int start, int y,
+                                                                           typename WindowLanes<N>::Mask inside) {
+  using Depths = typename WindowLanes<N>::Depths;
   float* window = fb.depth().data() + fb.pixelIndex(start, y);
-  DepthLanes stored;
+  Depths stored;
   std::memcpy(&stored, window, sizeof stored);
-  const DepthLanes incoming = depthsInRow(draw, t, rowDepth(t, y), start);
-  const LaneMask pass = compareLanes<Func>(incoming, stored) & laneMask(inside);
+  const Depths incoming = depthsInRow<N>(draw, t, rowDepth(t, y), start);
+  const typename WindowLanes<N>::Mask pass = compareLanes<Func>(incoming, stored) & inside;
   if constexpr (WriteDepth) {
-    const DepthLanes result = pass ? incoming : stored;
+    const Depths result = pass ? incoming : stored;
     std::memcpy(window, &result, sizeof result);
   }
   return pass;
+}
+
+// A triangle at most kWindowColumns wide in a tile, wider than narrow, has
+// its rows tested as vectors of this many 32-bit lanes when its edge values
+// over the window fit in 32 bits (much as llvmpipe tests a small triangle's
+// 4 x 4 blocks): fewer steps than finding each row's ends. The box field's
+// light pass, whose triangles are 27 fragments on average: 567 to 498 M
+// instructions, 37.6 to 31.1 ms.
+constexpr int kWindowColumns = 8;
+
+// Calls row(y, inside) for each row of [ya, yb] of a triangle within the
+// window of N columns from `start` that holds [xa, xb], the lanes of
+// `inside` set where the triangle covers the column's centre, and returns
+// true; or returns false at once, calling nothing, when an edge value over
+// the window leaves 32 bits. Edge functions are affine, so over the
+// window's rows their extremes are at its corners; the lanes then step
+// modulo 2^32, which gives every value in range exactly.
+template <int N, class Row>
+[[gnu::always_inline]] inline bool forEachWindowRow(const SetupTriangle& t, int start, int xa, int xb, int ya, int yb,
+                                                    Row&& row) {
+  using Lanes = WindowLanes<N>;
+  typename Lanes::Edges edge[3] = {}, down[3] = {};
+  typename Lanes::Mask column;
+  for (int k = 0; k < N; ++k) column[k] = k;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t corner = biasedEdge(t, i, start, ya), across = t.stepX[i] * (N - 1);
+    const int64_t bottom = corner + t.stepY[i] * (yb - ya);
+    const int64_t lo = std::min({corner, corner + across, bottom, bottom + across});
+    const int64_t hi = std::max({corner, corner + across, bottom, bottom + across});
+    if (lo < INT32_MIN || hi > INT32_MAX) return false;
+    edge[i] = uint32_t(corner) + uint32_t(t.stepX[i]) * typename Lanes::Edges(column);
+    down[i] = typename Lanes::Edges{} + uint32_t(t.stepY[i]);
+  }
+  const typename Lanes::Mask columns = (column >= xa - start) & (column <= xb - start);
+  for (int y = ya; y <= yb; ++y) {
+    row(y, (typename Lanes::Mask(edge[0] | edge[1] | edge[2]) >= 0) & columns);
+    for (int i = 0; i < 3; ++i) edge[i] += down[i];
+  }
+  return true;
 }
 
 // Calls span(y, first, last) for each row of [ya, yb] in which the triangle

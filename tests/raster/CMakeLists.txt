@@ -18,6 +18,7 @@ add_executable(test_raster
   test_referenced_vertices.cpp
   test_run_shader.cpp
   test_shaded_vertices.cpp
+  test_small_triangles.cpp
   test_stencil.cpp
   test_stencil_op_value.cpp
   test_visible_only.cpp
