@@ -163,8 +163,8 @@ template <class Span>
   });
 }
 
-// The window of N columns that a narrow triangle's rows are tested in as
-// vectors: from xa, or nearer the tile's left edge where the tile ends
+// The window of N columns that a narrow or small triangle's rows are tested
+// in as vectors: from xa, or nearer the tile's left edge where the tile ends
 // first, so that it stays within the tile (whose pixels are this worker's
 // alone). -1 when the tile is narrower than the window (the last column of
 // tiles of a framebuffer may be).
