@@ -15,9 +15,10 @@ add_library(shadowlab_raster STATIC
 target_include_directories(shadowlab_raster PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shadowlab_raster PUBLIC glm::glm PRIVATE Threads::Threads)
 # Stage 5's 8-column windows (stage5_spans.h) are 32-byte vectors, which GCC
-# warns it would pass differently with AVX than without. Its helpers are all
-# always_inline, so no vector is passed.
-target_compile_options(shadowlab_raster PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
+# and Clang warn they would pass differently with AVX than without. Its
+# helpers are all always_inline and its lambdas take them by reference, so
+# none is passed by value between code built for different instruction sets.
+target_compile_options(shadowlab_raster PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-psabi>)
 # The shadow volumes' rows that need a depth per pixel are short (1.2 columns
 # on the spheres): GCC's vectorised version of that loop, once its step is
 # chosen without a branch, made the peer's spheres stencil pass 4 % slower

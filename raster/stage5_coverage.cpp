@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <type_traits>
 
 #include "raster/simd_dispatch.h"
 #include "raster/stage5_depth_only.h"
@@ -261,9 +262,11 @@ void visibilityBin(const DrawExecution& draw, const PackedTriangle* triangles, c
     const int xa = std::max(t.minX, tile.x0), xb = std::min(t.maxX, tile.x1 - 1);
     const int ya = std::max(t.minY, tile.y0), yb = std::min(t.maxY, tile.y1 - 1);
     // A row of a window of columns from `from` as one vector, as in the
-    // depth-only pass.
-    auto windowRow = [&](int from, int y, auto inside) {
-      using Mask = decltype(inside);
+    // depth-only pass. The lambdas take masks by reference: one that is not
+    // inlined (a sanitizer build's) is built for the baseline, which passes
+    // a 32-byte vector by value differently from the AVX2 clone calling it.
+    auto windowRow = [&](int from, int y, const auto& inside) {
+      using Mask = std::remove_cvref_t<decltype(inside)>;
       constexpr int kLanes = sizeof(Mask) / sizeof(int32_t);
       Mask pass = inside;
       if constexpr (readsDepth) pass = depthTestLanes<kLanes, Func, WriteDepth>(draw, t, fb, from, y, inside);
@@ -284,7 +287,7 @@ void visibilityBin(const DrawExecution& draw, const PackedTriangle* triangles, c
     if (xb - xa < kWindowColumns) {
       using Mask = WindowLanes<kWindowColumns>::Mask;
       const int from = windowStart<kWindowColumns>(xa, tile);
-      auto row = [&](int y, Mask inside) { windowRow(from, y, inside); };
+      auto row = [&](int y, const Mask& inside) { windowRow(from, y, inside); };
       if (from >= 0 && forEachWindowRow<kWindowColumns>(t, from, xa, xb, ya, yb, row)) continue;
     }
     forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {

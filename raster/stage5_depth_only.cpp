@@ -63,7 +63,8 @@ template <CompareFunc Func, bool WriteDepth>
     using Mask = WindowLanes<kWindowColumns>::Mask;
     const int from = windowStart<kWindowColumns>(xa, tile);
     Mask covers = {}, passes = {};  // minus each lane's counts, summed once per triangle
-    auto row = [&](int y, Mask inside) {
+    // The mask by reference: see visibilityBin (stage5_coverage.cpp).
+    auto row = [&](int y, const Mask& inside) {
       covers += inside;
       passes += depthTestLanes<kWindowColumns, Func, WriteDepth>(draw, t, fb, from, y, inside);
     };

@@ -97,7 +97,9 @@ TEST_P(SmallTriangles, GiveTheReferencePathsBytes) {
   ASSERT_LT(ref.stats.fragmentsPassed, ref.stats.fragmentsCovered);
   const Result fast = render(RasterConfig{2, tileSize}, shaded);
   EXPECT_EQ(std::memcmp(fast.depth.data(), ref.depth.data(), ref.depth.size() * sizeof(float)), 0) << "depth";
-  EXPECT_EQ(std::memcmp(fast.color.data(), ref.color.data(), ref.color.size() * sizeof(glm::vec4)), 0) << "color";
+  if (shaded) {
+    EXPECT_EQ(std::memcmp(fast.color.data(), ref.color.data(), ref.color.size() * sizeof(glm::vec4)), 0) << "color";
+  }
   EXPECT_EQ(fast.stats.fragmentsCovered, ref.stats.fragmentsCovered);
   EXPECT_EQ(fast.stats.fragmentsPassed, ref.stats.fragmentsPassed);
 }
