@@ -191,8 +191,7 @@ SL_WINDOW_LANES(4);
 SL_WINDOW_LANES(8);
 #undef SL_WINDOW_LANES
 
-// A narrow row's lanes.
-using DepthLanes = WindowLanes<kNarrowColumns>::Depths;
+// A narrow row's lane mask.
 using LaneMask = WindowLanes<kNarrowColumns>::Mask;
 
 // Lane k all ones where bit k of `bits` is set.
@@ -220,7 +219,7 @@ template <class Depths>
 // depthInRow at the columns start + k, lane by lane the same IEEE operations
 // in the same order (clampDepth's clamps as selects that keep a NaN, as
 // std::clamp does).
-template <int N = kNarrowColumns>
+template <int N>
 [[gnu::always_inline]] inline typename WindowLanes<N>::Depths depthsInRow(const DrawExecution& draw,
                                                                           const SetupTriangle& t, double row,
                                                                           int start) {
