@@ -6,6 +6,7 @@
 // header and says so.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace sl::raster {
@@ -25,6 +26,16 @@ inline constexpr float kPixelCenterOffset = 0.5f;
 // round-to-nearest, and all coverage arithmetic is exact in integers.
 inline constexpr int kSubpixelBits = 8;
 inline constexpr int32_t kSubpixelScale = 1 << kSubpixelBits;
+
+// A window coordinate in pixels snapped to fixed point: rounded to nearest,
+// halves away from zero, as std::llround rounds. It is written with trunc
+// so that a loop of it vectorises (stage 1 snaps a block of vertices at
+// once); it is exact, since v - trunc(v) is representable for every double.
+// Returns the integer as a double.
+inline double snapToSubpixels(double pixels) {
+  const double v = pixels * kSubpixelScale, whole = std::trunc(v), fraction = v - whole;
+  return whole + double(fraction >= 0.5) - double(fraction <= -0.5);
+}
 
 // Largest framebuffer side. GL's MAX_VIEWPORT_DIMS is at least 16384.
 inline constexpr int kMaxFramebufferSide = 16384;

@@ -33,7 +33,6 @@ namespace {
 
 // Work is cut into pieces of fixed size; results never depend on the size.
 constexpr uint32_t kVerticesPerTask = 4096;
-constexpr uint32_t kVerticesPerBlock = 64;
 constexpr uint32_t kTrianglesPerChunk = 4096;
 // A cache line of depths, and of colors.
 constexpr int kFloatsPerLine = 64 / sizeof(float);
@@ -321,26 +320,28 @@ void shadeAllVertices(WorkerPool& pool, std::span<DrawWork> draws) {
     DrawWork& w = draws[tasks[t].draw];
     const uint32_t begin = tasks[t].index, end = std::min(begin + kVerticesPerTask, w.call.vertexCount);
     // Shaded a block at a time into VertexOuts that stay in L1, then
-    // classified, divided, snapped and stored: the shader's stores are
-    // done before the loop that reads them back.
-    std::array<VertexOut, kVerticesPerBlock> block;
-    std::array<uint32_t, kVerticesPerBlock> ids;
+    // classified, divided and snapped across the block, and stored: the
+    // shader's stores are done before the loops that read them back.
+    std::array<VertexOut, kWindowBlockSize> block;
+    std::array<uint32_t, kWindowBlockSize> ids;
+    WindowBlock window;
     const bool all = w.referenced.empty();
-    for (uint32_t first = begin; first < end; first += kVerticesPerBlock) {
+    for (uint32_t first = begin; first < end; first += kWindowBlockSize) {
       // The block's vertices, less those that no index names.
-      const uint32_t blockEnd = std::min(first + kVerticesPerBlock, end);
+      const uint32_t blockEnd = std::min(first + kWindowBlockSize, end);
       uint32_t count = 0;
       for (uint32_t i = first; i < blockEnd; ++i) {
         ids[count] = i;
         count += all || w.referenced[i];
       }
       shadeVertices(w.call, ids.data(), std::span(block.data(), count));
+      toWindowBlock(w.exec.setup.clip, block.data(), int(count), window);
       for (uint32_t k = 0; k < count; ++k) {
         const uint32_t i = ids[k];
-        w.outcodes[i] = vertexOutcode(w.exec.setup.clip, block[k]);
-        WindowVertex window;
-        w.windowFinite[i] = w.outcodes[i] == 0 && toWindow(w.exec.setup.clip, block[k], window);
-        if (w.windowFinite[i]) w.snapped[i] = snapToFixedPoint(window);
+        w.outcodes[i] = window.outcode[k];
+        w.windowFinite[i] = window.finite[k];
+        if (window.finite[k])
+          w.snapped[i] = {int64_t(window.subpixelX[k]), int64_t(window.subpixelY[k]), window.depth[k], window.invW[k]};
         w.shaded.store(i, block[k]);
       }
     }

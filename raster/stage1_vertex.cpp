@@ -1,5 +1,6 @@
 #include "raster/stage1_vertex.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace sl::raster {
@@ -24,7 +25,10 @@ void ShadedVertices::reset(uint32_t count, bool clipDistances, int varyingCount)
   varyingCount_ = size_t(varyingCount);
   varyingOffset_ = 4 + clipDistanceCount_;
   stride_ = varyingOffset_ + varyingCount_;
-  data_.resize(size_t(count) * stride_);
+  // Grown, never shrunk: a work slot serves draws of other strides from one
+  // pass to the next, and resizing up again zero-filled its buffer every
+  // frame (1.3 % of zdm2's camera pass). Every vertex read is written first.
+  data_.resize(std::max(data_.size(), size_t(count) * stride_));
 }
 
 // Plain loops rather than memcpy's calls for sizes known only at run time.

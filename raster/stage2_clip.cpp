@@ -4,6 +4,9 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
+
+#include "raster/simd_dispatch.h"
 
 namespace sl::raster {
 
@@ -119,6 +122,64 @@ ClipContext makeClipContext(const RenderState& state, int varyingCount, int fbWi
 
 uint32_t vertexOutcode(const ClipContext& ctx, const VertexOut& v) {
   return outcode(ctx, activePlanes(ctx), v);
+}
+
+// std::isfinite, as a comparison that vectorises (NaN compares false).
+bool isFinite(double v) { return std::abs(v) <= std::numeric_limits<double>::max(); }
+
+SL_SIMD_CLONES void toWindowBlock(const ClipContext& ctx, const VertexOut* vertices, int count, WindowBlock& out) {
+  // The clip positions, a coordinate to an array.
+  std::array<float, kWindowBlockSize> x, y, z, w;
+  for (int k = 0; k < count; ++k) {
+    x[k] = vertices[k].clip.x;
+    y[k] = vertices[k].clip.y;
+    z[k] = vertices[k].clip.z;
+    w[k] = vertices[k].clip.w;
+  }
+
+  // Outcodes: planeDistance's distances, outside where not >= 0 (NaN too).
+  const uint32_t planes = activePlanes(ctx);
+  const bool zeroToOne = ctx.depthMode == DepthMode::ZeroToOne;
+  const float guardX = float(ctx.guardX), guardY = float(ctx.guardY);
+  for (int k = 0; k < count; ++k) {
+    const float near = zeroToOne ? z[k] : z[k] + w[k];
+    const float gx = guardX * w[k], gy = guardY * w[k];
+    const uint32_t code = uint32_t(!(w[k] - kMinClipW >= 0.0f)) << kPlaneW |
+                          uint32_t(!(near >= 0.0f)) << kPlaneNear | uint32_t(!(w[k] - z[k] >= 0.0f)) << kPlaneFar |
+                          uint32_t(!(gx + x[k] >= 0.0f)) << kPlaneGuard |
+                          uint32_t(!(gx - x[k] >= 0.0f)) << (kPlaneGuard + 1) |
+                          uint32_t(!(gy + y[k] >= 0.0f)) << (kPlaneGuard + 2) |
+                          uint32_t(!(gy - y[k] >= 0.0f)) << (kPlaneGuard + 3);
+    out.outcode[k] = code & planes;
+  }
+  if (ctx.userPlanes) {
+    for (int k = 0; k < count; ++k)
+      for (int i = 0; i < kMaxClipPlanes; ++i)
+        out.outcode[k] |= uint32_t(!(vertices[k].clipDistance[i] >= 0.0f)) << (kPlaneUser + i) & planes;
+  }
+
+  // toWindow's arithmetic, operation for operation. Its depth range mapping
+  // in both modes is scale * z_ndc + offset, with these two constants.
+  const double n = ctx.depthNear, f = ctx.depthFar;
+  const double depthScale = zeroToOne ? f - n : 0.5 * (f - n), depthOffset = zeroToOne ? n : 0.5 * (n + f);
+  // In locals, which the stores to `out` cannot alias.
+  const double bandX = ctx.guardX, bandY = ctx.guardY, left = ctx.viewportX, top = ctx.viewportTopY;
+  const double width = ctx.viewportWidth, height = ctx.viewportHeight;
+  for (int k = 0; k < count; ++k) {
+    const double invW = 1.0 / double(w[k]);
+    const double xClip = double(x[k]) * invW, yClip = double(y[k]) * invW;
+    // std::clamp's comparisons, which keep a NaN.
+    const double xNdc = xClip < -bandX ? -bandX : (bandX < xClip ? bandX : xClip);
+    const double yNdc = yClip < -bandY ? -bandY : (bandY < yClip ? bandY : yClip);
+    const double windowX = left + (xNdc + 1.0) * 0.5 * width;
+    const double windowY = top + (1.0 - yNdc) * 0.5 * height;
+    const double zWindow = depthScale * (double(z[k]) * invW) + depthOffset;
+    out.finite[k] = (out.outcode[k] == 0) & isFinite(windowX) & isFinite(windowY) & isFinite(zWindow) & isFinite(invW);
+    out.subpixelX[k] = snapToSubpixels(windowX);
+    out.subpixelY[k] = snapToSubpixels(windowY);
+    out.depth[k] = float(zWindow);
+    out.invW[k] = float(invW);
+  }
 }
 
 ClipResult clipTriangle(const ClipContext& ctx, const VertexOut& a, const VertexOut& b,

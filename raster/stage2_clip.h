@@ -93,4 +93,23 @@ inline bool toWindow(const ClipContext& ctx, const VertexOut& v, WindowVertex& o
   return std::isfinite(out.x) && std::isfinite(out.y) && std::isfinite(zWindow) && std::isfinite(invW);
 }
 
+// Stage 1's fixed-function work after the shader, for a block of vertices
+// at once: of each, its outcode as vertexOutcode gives it and, when that is
+// 0, its window position as toWindow gives it, snapped as snapToSubpixels
+// snaps it. The same bits, computed a coordinate at a time across the block,
+// so that the loops vectorise (SL_SIMD_CLONES): vertex by vertex, with a call
+// for the outcode and one for llround, this was about 145 instructions a
+// vertex, and is now 48 (zdm2's camera pass, both passes' vertices: 896 to
+// 844 M instructions a frame).
+inline constexpr int kWindowBlockSize = 64;
+struct WindowBlock {
+  std::array<uint32_t, kWindowBlockSize> outcode;
+  std::array<uint8_t, kWindowBlockSize> finite;  // outcode 0 and toWindow true
+  // Where finite: the snapped position (integers, in 1/kSubpixelScale
+  // pixels), window depth and 1/w.
+  std::array<double, kWindowBlockSize> subpixelX, subpixelY;
+  std::array<float, kWindowBlockSize> depth, invW;
+};
+void toWindowBlock(const ClipContext& ctx, const VertexOut* vertices, int count, WindowBlock& out);
+
 }  // namespace sl::raster

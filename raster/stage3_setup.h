@@ -121,7 +121,7 @@ struct SnappedVertex {
 // halves and read back whole, which store forwarding cannot serve (a stall
 // per vertex in stage 1).
 inline SnappedVertex snapToFixedPoint(const WindowVertex& w) {
-  return SnappedVertex{std::llround(w.x * kSubpixelScale), std::llround(w.y * kSubpixelScale), w.depth, w.invW};
+  return SnappedVertex{int64_t(snapToSubpixels(w.x)), int64_t(snapToSubpixels(w.y)), w.depth, w.invW};
 }
 
 // Sets up one triangle from its snapped vertices (a vertex shared by several

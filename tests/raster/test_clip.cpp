@@ -11,11 +11,15 @@
 // tol::kEdgeMarginPixels of the boundary, so the sets are compared exactly.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "raster/stage2_clip.h"
+#include "raster/stage3_setup.h"
 #include "raster_test_util.h"
 #include "tolerances.h"
 
@@ -504,6 +508,86 @@ TEST(ClipGuardBand, WindowTransformKeepsRoundedVerticesOnTheBand) {
   EXPECT_LE(std::abs(w.y), band);
   EXPECT_GT(w.x, 64.0);  // still on its own side: to the right...
   EXPECT_GT(w.y, 64.0);  // ...and below (y down)
+}
+
+// ---------------------------------------------------------------------------
+// Stage 1's block of vertices against the scalar stages, vertex by vertex.
+// ---------------------------------------------------------------------------
+
+// Halves of a subpixel, their neighbours and values near the fixed-point
+// budget's edge: snapToSubpixels rounds as std::llround does.
+TEST(Snapping, RoundsAsLlroundDoes) {
+  std::vector<double> pixels;
+  for (int k = -6000; k <= 6000; ++k) pixels.push_back(k / (2.0 * kSubpixelScale));
+  for (const double big : {65535.5, 65535.998046875, -65536.001953125, 12345.678}) pixels.push_back(big);
+  const size_t exact = pixels.size();
+  for (size_t i = 0; i < exact; ++i) {
+    pixels.push_back(std::nextafter(pixels[i], 1e9));
+    pixels.push_back(std::nextafter(pixels[i], -1e9));
+  }
+  for (const double p : pixels)
+    ASSERT_EQ(snapToSubpixels(p), double(std::llround(p * kSubpixelScale))) << std::hexfloat << p;
+}
+
+// A clip coordinate: mostly ordinary, sometimes one of the values that test
+// each plane's comparison and the division (zeros, w on the w plane,
+// infinities, NaN, values past the guard band).
+float clipCoordinate(std::mt19937& rng, float scale) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  static constexpr float kSpecial[] = {0.0f, -0.0f, 1e-30f, -1e-30f, 1e-31f, 1.0f, -1.0f, kInf, -kInf,
+                                       std::numeric_limits<float>::quiet_NaN(), 1e30f, -1e30f, 3.8e-6f};
+  std::uniform_int_distribution<int> pick(0, 15);
+  const int p = pick(rng);
+  if (p < int(std::size(kSpecial)) && pick(rng) < 3) return kSpecial[p];
+  return std::uniform_real_distribution<float>(-scale, scale)(rng);
+}
+
+TEST(WindowBlock, GivesEachVertexWhatTheScalarStagesGive) {
+  std::mt19937 rng(20261225);
+  int finiteSeen = 0, clippedSeen = 0;
+  for (const DepthMode mode : {DepthMode::NegativeOneToOne, DepthMode::ZeroToOne})
+    for (const bool clamp : {false, true})
+      for (const uint8_t userPlanes : {uint8_t(0), uint8_t(0b1010'0101)})
+        for (const Viewport viewport : {Viewport{}, Viewport{7, -3, 300, 20}})
+          for (const DepthRange range : {DepthRange{0.0f, 1.0f}, DepthRange{0.75f, 0.25f}}) {
+            RenderState state;
+            state.depthMode = mode;
+            state.depth.clamp = clamp;
+            state.clipDistanceEnabled = userPlanes;
+            state.viewport = viewport;
+            state.depthRange = range;
+            const ClipContext ctx = makeClipContext(state, 0, 64, 48);
+            // Blocks full and partial: the loops' vector bodies and their tails.
+            for (const int count : {kWindowBlockSize, 37, 1}) {
+              std::vector<VertexOut> vertices(static_cast<size_t>(count));
+              for (VertexOut& v : vertices) {
+                const float w = clipCoordinate(rng, 4.0f);
+                v.clip = glm::vec4(clipCoordinate(rng, 1.5f * w), clipCoordinate(rng, 1.5f * w),
+                                   clipCoordinate(rng, 1.5f * w), w);
+                for (float& d : v.clipDistance) d = clipCoordinate(rng, 1.0f);
+              }
+              WindowBlock block;
+              toWindowBlock(ctx, vertices.data(), count, block);
+              for (int k = 0; k < count; ++k) {
+                const VertexOut& v = vertices[size_t(k)];
+                const uint32_t code = vertexOutcode(ctx, v);
+                ASSERT_EQ(block.outcode[size_t(k)], code) << k;
+                WindowVertex window;
+                const bool finite = code == 0 && toWindow(ctx, v, window);
+                ASSERT_EQ(bool(block.finite[size_t(k)]), finite) << k;
+                clippedSeen += code != 0;
+                if (!finite) continue;
+                ++finiteSeen;
+                EXPECT_EQ(block.subpixelX[size_t(k)], double(std::llround(window.x * kSubpixelScale))) << k;
+                EXPECT_EQ(block.subpixelY[size_t(k)], double(std::llround(window.y * kSubpixelScale))) << k;
+                EXPECT_EQ(std::bit_cast<uint32_t>(block.depth[size_t(k)]), std::bit_cast<uint32_t>(window.depth));
+                EXPECT_EQ(std::bit_cast<uint32_t>(block.invW[size_t(k)]), std::bit_cast<uint32_t>(window.invW));
+              }
+            }
+          }
+  // Both outcomes were exercised, about 500 and 2,700 times.
+  EXPECT_GT(finiteSeen, 300);
+  EXPECT_GT(clippedSeen, 300);
 }
 
 }  // namespace
