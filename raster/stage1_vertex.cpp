@@ -10,6 +10,18 @@ namespace {
 // constant: GCC 12 makes `v = VertexOut{}` a `rep stos`, whose start-up
 // cost per 112-byte vertex was most of the shading loop's own time.
 constexpr VertexOut kDefaults{};
+
+// `count` floats, four at a time, the last four ending at the count (over
+// the chunk before them): a loop of single floats took about 80
+// instructions a vertex for the camera pass's 10 varyings.
+void copyFloats(float* to, const float* from, size_t count) {
+  if (count < 4) {
+    for (size_t k = 0; k < count; ++k) to[k] = from[k];
+    return;
+  }
+  for (size_t k = 0; k + 4 < count; k += 4) std::memcpy(to + k, from + k, 4 * sizeof(float));
+  std::memcpy(to + count - 4, from + count - 4, 4 * sizeof(float));
+}
 }  // namespace
 
 void shadeVertices(const DrawCall& call, const uint32_t* ids, std::span<VertexOut> out) {
@@ -31,12 +43,12 @@ void ShadedVertices::reset(uint32_t count, bool clipDistances, int varyingCount)
   data_.resize(std::max(data_.size(), size_t(count) * stride_));
 }
 
-// Plain loops rather than memcpy's calls for sizes known only at run time.
+// copyFloats rather than memcpy's calls for sizes known only at run time.
 void ShadedVertices::store(uint32_t vertex, const VertexOut& v) {
   float* p = data_.data() + size_t(vertex) * stride_;
   std::memcpy(p, &v.clip, sizeof v.clip);
   if (clipDistanceCount_) std::memcpy(p + 4, v.clipDistance.data(), sizeof v.clipDistance);
-  for (size_t k = 0; k < varyingCount_; ++k) p[varyingOffset_ + k] = v.varyings[k];
+  copyFloats(p + varyingOffset_, v.varyings.data(), varyingCount_);
 }
 
 void ShadedVertices::load(uint32_t vertex, VertexOut& v) const {
@@ -44,7 +56,7 @@ void ShadedVertices::load(uint32_t vertex, VertexOut& v) const {
   std::memcpy(&v, &kDefaults, sizeof v);
   std::memcpy(&v.clip, p, sizeof v.clip);
   if (clipDistanceCount_) std::memcpy(v.clipDistance.data(), p + 4, sizeof v.clipDistance);
-  for (size_t k = 0; k < varyingCount_; ++k) v.varyings[k] = p[varyingOffset_ + k];
+  copyFloats(v.varyings.data(), p + varyingOffset_, varyingCount_);
 }
 
 }  // namespace sl::raster
