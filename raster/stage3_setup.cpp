@@ -7,15 +7,16 @@ namespace sl::raster {
 
 namespace {
 
-// floor(a / b) for b > 0.
-int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+// floor(a / kSubpixelScale): an arithmetic shift, which C++20 defines for
+// negative values, in place of a division and a branch on the sign.
+int64_t floorToPixels(int64_t a) { return a >> kSubpixelBits; }
 
 // The pixel index range [first, last] whose centres i * S + S/2 lie within
 // [lo, hi] (fixed point).
 void coveredPixelRange(int64_t lo, int64_t hi, int32_t& first, int32_t& last) {
   constexpr int64_t half = kSubpixelScale / 2;
-  first = int32_t(-floorDiv(-(lo - half), kSubpixelScale));  // ceil
-  last = int32_t(floorDiv(hi - half, kSubpixelScale));
+  first = int32_t(-floorToPixels(half - lo));  // ceil((lo - half) / S)
+  last = int32_t(floorToPixels(hi - half));
 }
 
 }  // namespace
@@ -76,12 +77,10 @@ SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a, const
   };
   const int first = lexLess(oriented[1], oriented[0]) ? (lexLess(oriented[2], oriented[1]) ? 2 : 1)
                                                       : (lexLess(oriented[2], oriented[0]) ? 2 : 0);
-  const SnappedVertex* v[3];
-  uint32_t source[3];
-  for (int i = 0; i < 3; ++i) {
-    v[i] = oriented[(first + i) % 3];
-    source[i] = orientedSource[(first + i) % 3];
-  }
+  // (first + 1) % 3 and (first + 2) % 3, without the divisions.
+  const int second = first == 2 ? 0 : first + 1, third = first == 0 ? 2 : first - 1;
+  const SnappedVertex* v[3] = {oriented[first], oriented[second], oriented[third]};
+  const uint32_t source[3] = {orientedSource[first], orientedSource[second], orientedSource[third]};
 
   // Bounding box of covered pixel centres, within the viewport.
   int32_t minX = 0, maxX = 0, minY = 0, maxY = 0;
