@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "raster/simd_dispatch.h"
@@ -41,32 +40,6 @@ uint32_t activePlanes(const ClipContext& ctx) {
   return planes;
 }
 
-// Bit p set: the vertex is outside plane p, one of `planes`. NaN distances
-// count as outside. Every plane's distance is found, as planeDistance finds
-// it, four planes to a vector, and the inactive ones are masked off: a loop
-// over the active planes with a switch on each took more than the rest of
-// the stage's work on a vertex (zdm2's depth pass: 18.1 to 16.7 ms), and
-// fifteen scalar comparisons a third of it.
-uint32_t outcode(const ClipContext& ctx, uint32_t planes, const VertexOut& v) {
-  using Lanes = float __attribute__((vector_size(16)));
-  using Mask = int32_t __attribute__((vector_size(16)));
-  const glm::vec4& p = v.clip;
-  const float near = ctx.depthMode == DepthMode::ZeroToOne ? p.z : p.z + p.w;
-  const float guardX = float(ctx.guardX) * p.w, guardY = float(ctx.guardY) * p.w;
-  const Lanes wNearFar = {p.w - kMinClipW, near, p.w - p.z, 0.0f};
-  const Lanes guard = {guardX + p.x, guardX - p.x, guardY + p.y, guardY - p.y};
-  Lanes user[2];
-  static_assert(sizeof user == sizeof v.clipDistance);
-  std::memcpy(user, v.clipDistance.data(), sizeof user);
-  // Each plane's bit where it is outside (not >= 0, so NaN too), the four
-  // vectors' bits gathered lane by lane before the lanes are.
-  const Mask outside = (~(wNearFar >= Lanes{}) & Mask{1 << kPlaneW, 1 << kPlaneNear, 1 << kPlaneFar, 0}) |
-                       (~(guard >= Lanes{}) & (Mask{1, 2, 4, 8} << kPlaneGuard)) |
-                       (~(user[0] >= Lanes{}) & (Mask{1, 2, 4, 8} << kPlaneUser)) |
-                       (~(user[1] >= Lanes{}) & (Mask{1, 2, 4, 8} << (kPlaneUser + 4)));
-  const uint32_t code = uint32_t(outside[0] | outside[1] | outside[2] | outside[3]);
-  return code & planes;
-}
 
 // The intersection of edge (inside, outside) with a plane. Always computed
 // from the inside vertex towards the outside one, so that the two triangles
@@ -121,7 +94,12 @@ ClipContext makeClipContext(const RenderState& state, int varyingCount, int fbWi
 }
 
 uint32_t vertexOutcode(const ClipContext& ctx, const VertexOut& v) {
-  return outcode(ctx, activePlanes(ctx), v);
+  uint32_t code = 0;
+  for (uint32_t planes = activePlanes(ctx); planes; planes &= planes - 1) {
+    const int plane = __builtin_ctz(planes);
+    code |= uint32_t(!(planeDistance(ctx, plane, v) >= 0.0f)) << plane;  // NaN is outside
+  }
+  return code;
 }
 
 // std::isfinite, as a comparison that vectorises (NaN compares false).
@@ -138,6 +116,7 @@ SL_SIMD_CLONES void toWindowBlock(const ClipContext& ctx, const VertexOut* verti
   }
 
   // Outcodes: planeDistance's distances, outside where not >= 0 (NaN too).
+  // Every plane's, the inactive masked off: no branch in the loop.
   const uint32_t planes = activePlanes(ctx);
   const bool zeroToOne = ctx.depthMode == DepthMode::ZeroToOne;
   const float guardX = float(ctx.guardX), guardY = float(ctx.guardY);

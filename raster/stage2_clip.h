@@ -47,9 +47,10 @@ struct ClippedPolygon {
 
 enum class ClipResult { Inside, Clipped, Outside };
 
-// Which clip planes the vertex lies outside of (bit set = outside). Computed
-// once per vertex after shading; a triangle needs clipping only when one of
-// its corners has a bit set.
+// Which clip planes the vertex lies outside of (bit set = outside): a
+// triangle needs clipping only when one of its corners has a bit set. The
+// definition, plane by plane; stage 1 finds the same bits for a block of
+// vertices at once (toWindowBlock, below).
 uint32_t vertexOutcode(const ClipContext& ctx, const VertexOut& v);
 
 // Clips triangle (a, b, c) given their outcodes. On Inside the polygon is not written (use the
