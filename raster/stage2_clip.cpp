@@ -40,7 +40,6 @@ uint32_t activePlanes(const ClipContext& ctx) {
   return planes;
 }
 
-
 // The intersection of edge (inside, outside) with a plane. Always computed
 // from the inside vertex towards the outside one, so that the two triangles
 // sharing an edge make bit-identical new vertices: no cracks after clipping.

@@ -153,7 +153,7 @@ inline void coveredPixelRange(int64_t lo, int64_t hi, int32_t& first, int32_t& l
 // `varyingSources` says where each vertex's varyings are (kClippedVertex).
 // Always inlined: setupChunk calls it for every triangle, and the call's
 // saving and restoring of registers was 15 % of its instructions, culled
-// triangles included (the box field's depth frame: 450.9 to 436.9 M
+// triangles included (the box field's depth frame: 450.9 to 437.2 M
 // instructions). GCC does not inline it of its own accord.
 [[gnu::always_inline]] inline SetupResult setupTriangle(const SetupContext& ctx, const SnappedVertex& a,
                                                         const SnappedVertex& b, const SnappedVertex& c,

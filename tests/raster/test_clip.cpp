@@ -19,7 +19,6 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "raster/stage2_clip.h"
-#include "raster/stage3_setup.h"
 #include "raster_test_util.h"
 #include "tolerances.h"
 
