@@ -51,53 +51,6 @@ namespace sl::raster {
   return t.stepX[i] * x + t.stepY[i] * y + t.offset[i] - t.bias[i];
 }
 
-// Rows are classified in bands of this many (hierarchical rejection): an
-// edge function is affine, so over a rectangle of pixel centres its extremes
-// are at the corners. A band outside one edge is skipped whole; an edge that
-// is non-negative at all four corners holds for every pixel of the band and
-// is not evaluated in its rows.
-constexpr int kBandRows = 8;
-// Bit i set: edge i may exclude pixels of the band [xa, xa + width] x
-// [ya, ya + height], whose corner (xa, ya) has the biased edge values
-// corner[i]. Returns false when one edge excludes them all.
-[[gnu::always_inline]] inline bool classifyBand(const SetupTriangle& t, const int64_t* corner, int width, int height,
-                                                unsigned& partialEdges) {
-  partialEdges = 0;
-  for (int i = 0; i < 3; ++i) {
-    // The other corners from the steps: the same integers.
-    const int64_t c00 = corner[i], across = t.stepX[i] * width, down = t.stepY[i] * height;
-    const int64_t c10 = c00 + across, c01 = c00 + down, c11 = c10 + down;
-    if (std::max({c00, c10, c01, c11}) < 0) return false;
-    if (std::min({c00, c10, c01, c11}) < 0) partialEdges |= 1u << i;
-  }
-  return true;
-}
-
-// The covered pixels of a row within [xa, xb], exactly, testing only the
-// edges in partialEdges, from rowStart[i], biased edge i at (xa, row): each
-// edge function is affine in x, so "E_i(x) - bias_i >= 0" is a half-line of
-// x found by one integer division, and the span is the intersection of the
-// half-lines.
-[[gnu::always_inline]] inline bool coveredSpan(const SetupTriangle& t, int xa, int xb, const int64_t* rowStart,
-                                               unsigned partialEdges, int& first, int& last) {
-  int64_t lo = xa, hi = xb;
-  for (int i = 0; i < 3; ++i) {
-    if (!(partialEdges & (1u << i))) continue;
-    const int64_t base = rowStart[i];
-    const int64_t step = t.stepX[i];
-    if (step == 0) {
-      if (base < 0) return false;
-    } else if (step > 0) {
-      lo = std::max(lo, xa + ceilDiv(-base, step));
-    } else {
-      hi = std::min(hi, xa + floorDivPositive(base, -step));
-    }
-  }
-  first = int(lo);
-  last = int(hi);
-  return lo <= hi;
-}
-
 // floor(a / d) and a's remainder a - floor(a / d) * d in [0, d), for d > 0.
 [[gnu::always_inline]] inline void floorDivMod(int64_t a, int64_t d, int64_t& quotient, int64_t& remainder) {
   quotient = a / d;
@@ -106,19 +59,6 @@ constexpr int kBandRows = 8;
   quotient -= below;
   remainder += below ? d : 0;
 }
-
-// Walking the rows of a triangle without a division per row. Edge i holds
-// at the x of a row where E(x) = E(xa) + stepX * (x - xa) >= 0 (biased).
-// With d = |stepX| and q = floor(E(xa) / d), that is x >= xa - q when
-// stepX > 0 (ceil(-E / d) = -floor(E / d)), and x <= xa + q when stepX < 0:
-// coveredSpan's bounds. Down a column E grows by stepY = Q * d + R, with
-// 0 <= R < d, so q grows by Q and its remainder r by R, and by one more
-// when r reaches d: exact integers, one division per edge for the whole
-// triangle and one at each band's first row instead of one per row. The
-// shadow volumes' slivers have tens of rows of a few columns in a tile.
-struct EdgeWalk {
-  int64_t divisor = 0, rowQuotient = 0, rowRemainder = 0;  // d, Q, R
-};
 
 // A triangle at most this many columns wide in a tile has its rows found
 // pixel by pixel: each column's centre tested against the three edges (the
@@ -312,69 +252,68 @@ template <int N, class Row>
 
 // Calls span(y, first, last) for each row of [ya, yb] in which the triangle
 // covers the pixel centres [first, last] of [xa, xb]: a narrow triangle's
-// rows pixel by pixel; a wider one's bands of rows classified by their
-// corners, then each row's span exactly.
+// rows pixel by pixel, a wider one's by walking each edge's bound down the
+// rows without a division per row.
+//
+// Edge i holds at the x of a row where E(x) = E(xa) + stepX * (x - xa) >= 0
+// (biased). With d = |stepX| and q = floor(E(xa) / d), that is x >= xa - q
+// when stepX > 0 (ceil(-E / d) = -floor(E / d)), and x <= xa + q when
+// stepX < 0. Down a column E grows by stepY = Q * d + R, with 0 <= R < d, so
+// q grows by Q and its remainder r by R, and by one more when r reaches d:
+// exact integers, two divisions per edge for the triangle's rows in a tile.
+// The three stepX sum to zero (they are the edges' -dy around the
+// triangle), so at most two edges bound a row's left end and at most two
+// its right end: the four lanes of a vector, walked at once and without a
+// branch. A lane no edge takes holds xa or xb. An edge with stepX == 0 is
+// horizontal, the same in every column of a row: it limits the rows instead.
 template <class Span>
 [[gnu::always_inline]] inline void forEachSpan(const SetupTriangle& t, int xa, int xb, int ya, int yb, Span&& span) {
   if (xb - xa < kNarrowColumns) {
     forEachNarrowSpan(t, xa, xb, ya, yb, span);
     return;
   }
-  // A small triangle is one band: classifying it would cost more than the
-  // divisions it could save, so all three edges are tested in its rows.
-  const bool small = yb - ya < kBandRows && xb - xa < kBandRows;
-  // Walked from three rows on: below that, the walk's own divisions would
-  // be as many as those it saves.
-  const bool walk = yb - ya >= 2;
-  EdgeWalk edges[3];
-  if (walk) {
-    for (int i = 0; i < 3; ++i) {
-      if (t.stepX[i] == 0) continue;
-      edges[i].divisor = t.stepX[i] > 0 ? t.stepX[i] : -t.stepX[i];
-      floorDivMod(t.stepY[i], edges[i].divisor, edges[i].rowQuotient, edges[i].rowRemainder);
+  int64_t firstRow = ya, lastRow = yb;
+  for (int i = 0; i < 3; ++i) {
+    if (t.stepX[i] != 0) continue;
+    // E(y) = E(ya) + stepY * (y - ya) >= 0.
+    const int64_t start = biasedEdge(t, i, xa, ya), step = t.stepY[i];
+    if (step > 0) {
+      firstRow = std::max(firstRow, ya + ceilDiv(-start, step));
+    } else if (step < 0) {
+      lastRow = std::min(lastRow, ya + floorDivPositive(start, -step));
+    } else if (start < 0) {
+      return;
     }
   }
-  for (int bandY = ya; bandY <= yb; bandY += kBandRows) {
-    const int bandEnd = std::min(yb, bandY + kBandRows - 1);
-    // Biased edge values at the start of each row, from the band's corner
-    // and stepped down the band (integer steps: exact).
-    int64_t rowStart[3];
-    for (int i = 0; i < 3; ++i) rowStart[i] = biasedEdge(t, i, xa, bandY);
-    unsigned partialEdges = 0b111;
-    if (!small && !classifyBand(t, rowStart, xb - xa, bandEnd - bandY, partialEdges)) continue;
-    if (!walk || !partialEdges) {
-      for (int y = bandY; y <= bandEnd; ++y) {
-        int first = xa, last = xb;
-        if (!partialEdges || coveredSpan(t, xa, xb, rowStart, partialEdges, first, last)) span(y, first, last);
-        for (int i = 0; i < 3; ++i) rowStart[i] += t.stepY[i];
-      }
-      continue;
-    }
-    int64_t quotient[3] = {}, remainder[3] = {};
-    for (int i = 0; i < 3; ++i)
-      if ((partialEdges & (1u << i)) && edges[i].divisor)
-        floorDivMod(rowStart[i], edges[i].divisor, quotient[i], remainder[i]);
-    for (int y = bandY; y <= bandEnd; ++y) {
-      int64_t lo = xa, hi = xb;
-      bool inside = true;
-      for (int i = 0; i < 3; ++i) {
-        if (!(partialEdges & (1u << i))) continue;
-        if (t.stepX[i] > 0) {
-          lo = std::max(lo, xa - quotient[i]);
-        } else if (t.stepX[i] < 0) {
-          hi = std::min(hi, xa + quotient[i]);
-        } else {
-          inside = inside && rowStart[i] >= 0;
-        }
-        quotient[i] += edges[i].rowQuotient;
-        remainder[i] += edges[i].rowRemainder;
-        const bool carry = remainder[i] >= edges[i].divisor;
-        quotient[i] += carry;
-        remainder[i] -= carry ? edges[i].divisor : 0;
-        rowStart[i] += t.stepY[i];
-      }
-      if (inside && lo <= hi) span(y, int(lo), int(hi));
-    }
+  if (firstRow > lastRow) return;
+  using Lanes = int64_t __attribute__((vector_size(32)));
+  Lanes bound = {xa, xa, xb, xb}, boundStep = {}, carryStep = {}, remainder = {}, remainderStep = {};
+  Lanes divisor = {1, 1, 1, 1};  // a lane without an edge never carries
+  int left = 0, right = 2;
+  for (int i = 0; i < 3; ++i) {
+    if (t.stepX[i] == 0) continue;
+    const bool bindsLeft = t.stepX[i] > 0;
+    const int lane = bindsLeft ? left++ : right++;
+    const int64_t d = bindsLeft ? t.stepX[i] : -t.stepX[i];
+    int64_t q, r, rowQuotient, rowRemainder;
+    floorDivMod(biasedEdge(t, i, xa, int(firstRow)), d, q, r);
+    floorDivMod(t.stepY[i], d, rowQuotient, rowRemainder);
+    // The left bound xa - q falls by Q and the carry, the right xa + q rises.
+    bound[lane] = bindsLeft ? xa - q : xa + q;
+    boundStep[lane] = bindsLeft ? -rowQuotient : rowQuotient;
+    carryStep[lane] = bindsLeft ? -1 : 1;
+    remainder[lane] = r;
+    remainderStep[lane] = rowRemainder;
+    divisor[lane] = d;
+  }
+  for (int y = int(firstRow); y <= int(lastRow); ++y) {
+    const int64_t first = std::max({int64_t(xa), bound[0], bound[1]});
+    const int64_t last = std::min({int64_t(xb), bound[2], bound[3]});
+    if (first <= last) span(y, int(first), int(last));
+    remainder += remainderStep;
+    const Lanes carry = remainder >= divisor;  // all ones where r reached d
+    remainder -= carry & divisor;
+    bound += boundStep + (carry & carryStep);
   }
 }
 
