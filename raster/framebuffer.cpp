@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <string>
 
+#include "raster/simd_dispatch.h"
+
 namespace sl::raster {
 
 namespace {
@@ -28,29 +30,40 @@ Framebuffer::Framebuffer(const FramebufferDesc& desc) : width_(desc.width), heig
   if (desc.stencil) stencil_.assign(pixels, 0);
 }
 
+// Each buffer cleared row by row with what applies to it decided once, not
+// per row; cloned, so the fills store whole AVX2 vectors (a depth tile's
+// rows were 60 instructions of checks to 16 of stores).
+SL_SIMD_CLONES
 void clearPixels(Framebuffer& target, const ClearValues& values, int x0, int y0, int x1, int y1) {
-  const float depth = std::clamp(values.depth, 0.0f, 1.0f);
-  const bool wholeColor = values.colorMask[0] && values.colorMask[1] && values.colorMask[2] && values.colorMask[3];
-  for (int y = y0; y < y1; ++y) {
-    const size_t begin = target.pixelIndex(x0, y), end = target.pixelIndex(x1, y);
-    if (values.clearColor) {
-      for (int t = 0; t < target.colorTargetCount(); ++t) {
-        glm::vec4* plane = target.color(t).data();
+  if (x1 <= x0) return;
+  const size_t width = size_t(x1 - x0);
+  if (values.clearColor) {
+    const bool wholeColor = values.colorMask[0] && values.colorMask[1] && values.colorMask[2] && values.colorMask[3];
+    for (int t = 0; t < target.colorTargetCount(); ++t) {
+      glm::vec4* plane = target.color(t).data();
+      for (int y = y0; y < y1; ++y) {
+        glm::vec4* row = plane + target.pixelIndex(x0, y);
         if (wholeColor) {
-          std::fill(plane + begin, plane + end, values.color);
+          std::fill(row, row + width, values.color);
           continue;
         }
-        for (size_t i = begin; i < end; ++i)
+        for (size_t i = 0; i < width; ++i)
           for (int c = 0; c < 4; ++c)
-            if (values.colorMask[c]) plane[i][c] = values.color[c];
+            if (values.colorMask[c]) row[i][c] = values.color[c];
       }
     }
-    if (values.clearDepth && values.depthWriteMask && target.hasDepth())
-      std::fill(target.depth().data() + begin, target.depth().data() + end, depth);
-    if (values.clearStencil && target.hasStencil()) {
-      uint8_t* s = target.stencil().data();
-      for (size_t i = begin; i < end; ++i)
-        s[i] = uint8_t((s[i] & ~values.stencilWriteMask) | (values.stencil & values.stencilWriteMask));
+  }
+  if (values.clearDepth && values.depthWriteMask && target.hasDepth()) {
+    const float depth = std::clamp(values.depth, 0.0f, 1.0f);
+    float* plane = target.depth().data();
+    for (int y = y0; y < y1; ++y) std::fill_n(plane + target.pixelIndex(x0, y), width, depth);
+  }
+  if (values.clearStencil && target.hasStencil()) {
+    const uint8_t kept = uint8_t(~values.stencilWriteMask), written = uint8_t(values.stencil & values.stencilWriteMask);
+    uint8_t* plane = target.stencil().data();
+    for (int y = y0; y < y1; ++y) {
+      uint8_t* row = plane + target.pixelIndex(x0, y);
+      for (size_t i = 0; i < width; ++i) row[i] = uint8_t((row[i] & kept) | written);
     }
   }
 }
