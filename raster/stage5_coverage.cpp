@@ -255,6 +255,7 @@ void visibilityBin(const DrawExecution& draw, const PackedTriangle* triangles, c
   constexpr bool readsDepth = Func != CompareFunc::Always || WriteDepth;
   const size_t tileWidth = size_t(tile.x1 - tile.x0);
   uint64_t covered = 0, passed = 0;
+  const DepthClampRange clamp = depthClampOf(draw);
   for (size_t e = 0; e < count; ++e) {
     if (e + kPrefetchAhead < count) __builtin_prefetch(&triangles[entries[e + kPrefetchAhead]]);
     const SetupTriangle t = unpack(triangles[entries[e]], nullptr);
@@ -269,7 +270,7 @@ void visibilityBin(const DrawExecution& draw, const PackedTriangle* triangles, c
       using Mask = std::remove_cvref_t<decltype(inside)>;
       constexpr int kLanes = sizeof(Mask) / sizeof(int32_t);
       Mask pass = inside;
-      if constexpr (readsDepth) pass = depthTestLanes<kLanes, Func, WriteDepth>(draw, t, fb, from, y, inside);
+      if constexpr (readsDepth) pass = depthTestLanes<kLanes, Func, WriteDepth>(clamp, t, fb, from, y, inside);
       int32_t* winners = record.tileWinners + size_t(y - tile.y0) * tileWidth + size_t(from - tile.x0);
       Mask winner;
       std::memcpy(&winner, winners, sizeof winner);

@@ -12,10 +12,11 @@ namespace sl::raster {
 
 namespace {
 
-// Depth-only fragments (no shader to run, no stencil): the shadow-map pass.
-// Branch-free, so the compiler vectorises it: a failed test stores back the
-// value it read (the tile is this worker's alone), and the count is summed
-// in 32 bits over a span of at most a tile's width.
+// Depth-only fragments (no shader to run, no stencil): the shadow-map pass,
+// in a tile narrower than a window. Branch-free, so the compiler vectorises
+// it: a failed test stores back the value it read (the tile is this
+// worker's alone), and the count is summed in 32 bits over a span of at
+// most a tile's width.
 template <CompareFunc Func, bool WriteDepth>
 [[gnu::always_inline]] inline uint32_t depthOnlySpan(const DrawExecution& draw, const SetupTriangle& t, int first,
                                                      int last, int y, float* depthRow) {
@@ -36,12 +37,12 @@ template <CompareFunc Func, bool WriteDepth>
 // row's one to four fragments, whose varying count the branch predictor
 // kept missing.
 template <CompareFunc Func, bool WriteDepth>
-[[gnu::always_inline]] inline void depthOnlyNarrowRows(const DrawExecution& draw, const SetupTriangle& t, int start,
+[[gnu::always_inline]] inline void depthOnlyNarrowRows(DepthClampRange clamp, const SetupTriangle& t, int start,
                                                        int xa, int xb, int ya, int yb, Framebuffer& fb,
                                                        uint64_t& covered, uint64_t& passed) {
   LaneMask passes = {};  // minus each lane's passes: summed once per triangle, not per row
   forEachNarrowRow(t, start, xa, xb, ya, yb, [&](int y, unsigned inside) {
-    passes += depthTestLanes<kNarrowColumns, Func, WriteDepth>(draw, t, fb, start, y, laneMask(inside));
+    passes += depthTestLanes<kNarrowColumns, Func, WriteDepth>(clamp, t, fb, start, y, laneMask(inside));
     covered += uint32_t(std::popcount(inside));
   });
   passed += setLanes(passes);
@@ -55,8 +56,9 @@ template <CompareFunc Func, bool WriteDepth>
                                                       const TileRect& tile, int xa, int xb, int ya, int yb,
                                                       Framebuffer& fb, uint64_t& covered, uint64_t& passed) {
   const int start = windowStart<kNarrowColumns>(xa, tile);
+  const DepthClampRange clamp = depthClampOf(draw);
   if (xb - xa < kNarrowColumns && start >= 0) {
-    depthOnlyNarrowRows<Func, WriteDepth>(draw, t, start, xa, xb, ya, yb, fb, covered, passed);
+    depthOnlyNarrowRows<Func, WriteDepth>(clamp, t, start, xa, xb, ya, yb, fb, covered, passed);
     return;
   }
   if (xb - xa < kWindowColumns) {
@@ -66,7 +68,7 @@ template <CompareFunc Func, bool WriteDepth>
     // The mask by reference: see visibilityBin (stage5_coverage.cpp).
     auto row = [&](int y, const Mask& inside) {
       covers += inside;
-      passes += depthTestLanes<kWindowColumns, Func, WriteDepth>(draw, t, fb, from, y, inside);
+      passes += depthTestLanes<kWindowColumns, Func, WriteDepth>(clamp, t, fb, from, y, inside);
     };
     if (from >= 0 && forEachWindowRow<kWindowColumns>(t, from, xa, xb, ya, yb, row)) {
       covered += setLanes(covers);
@@ -75,10 +77,28 @@ template <CompareFunc Func, bool WriteDepth>
     }
   }
   float* depth = fb.depth().data();
+  if (windowStart<kWindowColumns>(xa, tile) < 0) {  // a tile narrower than a window
+    forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
+      covered += uint64_t(last - first + 1);
+      passed += depthOnlySpan<Func, WriteDepth>(draw, t, first, last, y, depth + fb.pixelIndex(0, y));
+    });
+    return;
+  }
+  // A wider triangle's rows as windows too (forEachSpanWindow), not
+  // depthOnlySpan's loop, whose last columns GCC leaves scalar. zdm2's light
+  // pass: 9.7 to 8.45 ms (the box field's and the spheres' level). Windows
+  // of 16 took 24.6 ms: GCC splits vectors of 16 doubles into pieces.
+  using Mask = WindowLanes<kWindowColumns>::Mask;
+  Mask passes = {};  // minus each lane's passes, summed once per triangle
   forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
     covered += uint64_t(last - first + 1);
-    passed += depthOnlySpan<Func, WriteDepth>(draw, t, first, last, y, depth + fb.pixelIndex(0, y));
+    const double row = rowDepth(t, y);  // once a row, not once a window
+    float* depthRow = depth + fb.pixelIndex(0, y);
+    forEachSpanWindow<kWindowColumns>(tile, first, last, [&](int start, const Mask& inside) {
+      passes += depthTestWindow<kWindowColumns, Func, WriteDepth>(clamp, t, row, depthRow, start, inside);
+    });
   });
+  passed += setLanes(passes);
 }
 
 // One depth-only triangle in a tile, for rasterizeTriangle (the traced tile).

@@ -156,19 +156,28 @@ template <class Depths>
   return v < lo ? lo : belowHi;
 }
 
+// A draw's depth clamp range as values, which a loop keeps in registers:
+// for all the compiler knows a depth store may change the draw's fields, so
+// it loads them again after every store.
+struct DepthClampRange {
+  float min, max;
+};
+[[gnu::always_inline]] inline DepthClampRange depthClampOf(const DrawExecution& draw) {
+  return {draw.depthClampMin, draw.depthClampMax};
+}
+
 // depthInRow at the columns start + k, lane by lane the same IEEE operations
 // in the same order (clampDepth's clamps as selects that keep a NaN, as
 // std::clamp does).
 template <int N>
-[[gnu::always_inline]] inline typename WindowLanes<N>::Depths depthsInRow(const DrawExecution& draw,
-                                                                          const SetupTriangle& t, double row,
-                                                                          int start) {
+[[gnu::always_inline]] inline typename WindowLanes<N>::Depths depthsInRow(DepthClampRange clamp, const SetupTriangle& t,
+                                                                          double row, int start) {
   using Depths = typename WindowLanes<N>::Depths;
   typename WindowLanes<N>::Doubles columns;
   for (int k = 0; k < N; ++k) columns[k] = double(start) + double(k);  // exact
   const auto plane = row + t.dDepthDx * ((columns + double(kPixelCenterOffset)) - t.x0);
   const Depths depth = __builtin_convertvector(plane, Depths);
-  const Depths clamped = clampLanes(depth, Depths{} + draw.depthClampMin, Depths{} + draw.depthClampMax);
+  const Depths clamped = clampLanes(depth, Depths{} + clamp.min, Depths{} + clamp.max);
   return clampLanes(clamped, Depths{}, Depths{} + 1.0f);
 }
 
@@ -190,25 +199,35 @@ template <CompareFunc Func, class Depths>
 }
 
 // The depth test of one row of a window of N columns from `start`, its
-// covered columns the lanes of `inside`. Returns the covered lanes that
-// pass; with WriteDepth their depths are written, and the other lanes store
-// back what they read (the window lies in the worker's tile).
+// covered columns the lanes of `inside`, given the row's depth plane value
+// (rowDepth) and its stored depths. Returns the covered lanes that pass;
+// with WriteDepth their depths are written, and the other lanes store back
+// what they read (the window lies in the worker's tile).
 template <int N, CompareFunc Func, bool WriteDepth>
-[[gnu::always_inline]] inline typename WindowLanes<N>::Mask depthTestLanes(const DrawExecution& draw,
-                                                                           const SetupTriangle& t, Framebuffer& fb,
-                                                                           int start, int y,
-                                                                           typename WindowLanes<N>::Mask inside) {
+[[gnu::always_inline]] inline typename WindowLanes<N>::Mask depthTestWindow(DepthClampRange clamp,
+                                                                            const SetupTriangle& t, double row,
+                                                                            float* depthRow, int start,
+                                                                            typename WindowLanes<N>::Mask inside) {
   using Depths = typename WindowLanes<N>::Depths;
-  float* window = fb.depth().data() + fb.pixelIndex(start, y);
   Depths stored;
-  std::memcpy(&stored, window, sizeof stored);
-  const Depths incoming = depthsInRow<N>(draw, t, rowDepth(t, y), start);
+  std::memcpy(&stored, depthRow + start, sizeof stored);
+  const Depths incoming = depthsInRow<N>(clamp, t, row, start);
   const typename WindowLanes<N>::Mask pass = compareLanes<Func>(incoming, stored) & inside;
   if constexpr (WriteDepth) {
     const Depths result = pass ? incoming : stored;
-    std::memcpy(window, &result, sizeof result);
+    std::memcpy(depthRow + start, &result, sizeof result);
   }
   return pass;
+}
+
+// The same for row y of the framebuffer's depth.
+template <int N, CompareFunc Func, bool WriteDepth>
+[[gnu::always_inline]] inline typename WindowLanes<N>::Mask depthTestLanes(DepthClampRange clamp,
+                                                                           const SetupTriangle& t, Framebuffer& fb,
+                                                                           int start, int y,
+                                                                           typename WindowLanes<N>::Mask inside) {
+  float* depthRow = fb.depth().data() + fb.pixelIndex(0, y);
+  return depthTestWindow<N, Func, WriteDepth>(clamp, t, rowDepth(t, y), depthRow, start, inside);
 }
 
 // A triangle at most kWindowColumns wide in a tile, wider than narrow, has
@@ -248,6 +267,23 @@ template <int N, class Row>
     for (int i = 0; i < 3; ++i) edge[i] += down[i];
   }
   return true;
+}
+
+// Calls window(start, inside) for the columns [first, last] of a row as
+// windows of N columns, `inside` the lanes of the window's columns that lie
+// in [first, last] and were not in an earlier window: a row's last columns
+// in a masked vector, where GCC 12 leaves a vectorised loop's remainder to
+// one column at a time (up to 15 columns of a 16-float AVX-512 loop). The
+// last window is moved left to end at the tile's edge, so that every
+// window lies within the tile; the tile is at least N columns wide.
+template <int N, class Window>
+[[gnu::always_inline]] inline void forEachSpanWindow(const TileRect& tile, int first, int last, Window&& window) {
+  typename WindowLanes<N>::Mask column;
+  for (int k = 0; k < N; ++k) column[k] = k;
+  for (int x = first; x <= last; x += N) {
+    const int start = std::min(x, tile.x1 - N);
+    window(start, (column >= x - start) & (column <= last - start));
+  }
 }
 
 // Calls span(y, first, last) for each row of [ya, yb] in which the triangle
