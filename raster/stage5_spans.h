@@ -300,7 +300,7 @@ template <int N, class Window>
 // The three stepX sum to zero (they are the edges' -dy around the
 // triangle), so at most two edges bound a row's left end and at most two
 // its right end: the four lanes of a vector, walked at once and without a
-// branch. A lane no edge takes holds xa or xb. An edge with stepX == 0 is
+// branch. A lane no edge takes holds xa or -xb. An edge with stepX == 0 is
 // horizontal, the same in every column of a row: it limits the rows instead.
 template <class Span>
 [[gnu::always_inline]] inline void forEachSpan(const SetupTriangle& t, int xa, int xb, int ya, int yb, Span&& span) {
@@ -322,8 +322,13 @@ template <class Span>
     }
   }
   if (firstRow > lastRow) return;
+  // The right bounds are kept negated: then every lane's bound falls by its
+  // quotient and by one on a carry, and a row's ends are two maxima,
+  // first = max(xa, b0, b1) and last = -max(-xb, b2, b3), found across the
+  // vector's lanes rather than four lanes taken out one by one.
   using Lanes = int64_t __attribute__((vector_size(32)));
-  Lanes bound = {xa, xa, xb, xb}, boundStep = {}, carryStep = {}, remainder = {}, remainderStep = {};
+  const Lanes ends = {xa, xa, -int64_t(xb), -int64_t(xb)};
+  Lanes bound = ends, boundStep = {}, remainder = {}, remainderStep = {};
   Lanes divisor = {1, 1, 1, 1};  // a lane without an edge never carries
   int left = 0, right = 2;
   for (int i = 0; i < 3; ++i) {
@@ -334,22 +339,24 @@ template <class Span>
     int64_t q, r, rowQuotient, rowRemainder;
     floorDivMod(biasedEdge(t, i, xa, int(firstRow)), d, q, r);
     floorDivMod(t.stepY[i], d, rowQuotient, rowRemainder);
-    // The left bound xa - q falls by Q and the carry, the right xa + q rises.
-    bound[lane] = bindsLeft ? xa - q : xa + q;
-    boundStep[lane] = bindsLeft ? -rowQuotient : rowQuotient;
-    carryStep[lane] = bindsLeft ? -1 : 1;
+    // The left bound xa - q falls by Q and the carry; the right one xa + q
+    // rises by as much, so its negation falls.
+    bound[lane] = bindsLeft ? xa - q : -(xa + q);
+    boundStep[lane] = -rowQuotient;
     remainder[lane] = r;
     remainderStep[lane] = rowRemainder;
     divisor[lane] = d;
   }
   for (int y = int(firstRow); y <= int(lastRow); ++y) {
-    const int64_t first = std::max({int64_t(xa), bound[0], bound[1]});
-    const int64_t last = std::min({int64_t(xb), bound[2], bound[3]});
+    const Lanes swapped = __builtin_shufflevector(bound, bound, 1, 0, 3, 2);
+    const Lanes pairs = bound > swapped ? bound : swapped;
+    const Lanes limits = pairs > ends ? pairs : ends;
+    const int64_t first = limits[0], last = -limits[2];
     if (first <= last) span(y, int(first), int(last));
     remainder += remainderStep;
-    const Lanes carry = remainder >= divisor;  // all ones where r reached d
+    const Lanes carry = remainder >= divisor;  // all ones (-1) where r reached d
     remainder -= carry & divisor;
-    bound += boundStep + (carry & carryStep);
+    bound += boundStep + carry;
   }
 }
 
