@@ -244,6 +244,58 @@ uint32_t visibilitySpan(const DrawExecution& draw, const SetupTriangle& t, int f
   return visibilityFragments<Func, WriteDepth>(draw, t, first, last, y, depthRow, winnerAtFirst, id);
 }
 
+struct FragmentCounts {
+  uint64_t covered, passed;
+};
+
+// visibilityBin's triangles wider than a window in a tile, row by row: in
+// windows of kWindowColumns (forEachSpanWindow), not visibilityFragments'
+// loop, whose last columns GCC leaves scalar; the loop only where the tile
+// is narrower than a window, or for a draw that reads no depth. zdm2's
+// camera pass 29.9 to 28.2 ms, the box field's 47.7 to 46.7, the spheres'
+// 85.2 to 86.3: they have almost no such triangles, yet visibilityBin's
+// code for the others ran 12 % more instructions with this path added
+// (15 % inlined, hence the call).
+template <CompareFunc Func, bool WriteDepth>
+SL_SIMD_CLONES [[gnu::noinline]] void visibilityWideRows(const DrawExecution& draw, const SetupTriangle& t,
+                                                         const TileRect& tile, int xa, int xb, int ya, int yb,
+                                                         Framebuffer& fb, const VisibilityRecord& record, int32_t id,
+                                                         FragmentCounts& counts) {
+  constexpr bool readsDepth = Func != CompareFunc::Always || WriteDepth;
+  const size_t tileWidth = size_t(tile.x1 - tile.x0);
+  uint64_t covered = 0, passed = 0;
+  if (readsDepth && windowStart<kWindowColumns>(xa, tile) >= 0) {
+    using Mask = WindowLanes<kWindowColumns>::Mask;
+    const DepthClampRange clamp = depthClampOf(draw);
+    Mask passes = {};  // minus each lane's passes, summed once per triangle
+    const Mask winnerId = Mask{} + id;
+    forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
+      covered += uint64_t(last - first + 1);
+      const double row = rowDepth(t, y);
+      float* depthRow = fb.depth().data() + fb.pixelIndex(0, y);
+      int32_t* winnerRow = record.tileWinners + size_t(y - tile.y0) * tileWidth;
+      forEachSpanWindow<kWindowColumns>(tile, first, last, [&](int from, const Mask& inside) {
+        const Mask pass = depthTestWindow<kWindowColumns, Func, WriteDepth>(clamp, t, row, depthRow, from, inside);
+        int32_t* winners = winnerRow + (from - tile.x0);
+        Mask winner;
+        std::memcpy(&winner, winners, sizeof winner);
+        winner = pass ? winnerId : winner;
+        std::memcpy(winners, &winner, sizeof winner);
+        passes += pass;
+      });
+    });
+    counts = {covered, setLanes(passes)};
+    return;
+  }
+  forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
+    covered += uint64_t(last - first + 1);
+    float* depthRow = readsDepth ? fb.depth().data() + fb.pixelIndex(0, y) : nullptr;
+    int32_t* winnerAtFirst = record.tileWinners + size_t(y - tile.y0) * tileWidth + size_t(first - tile.x0);
+    passed += visibilityFragments<Func, WriteDepth>(draw, t, first, last, y, depthRow, winnerAtFirst, id);
+  });
+  counts = {covered, passed};
+}
+
 // The first pass over a tile's bin of one chunk: each triangle unpacked and
 // tested in one cloned call for the whole bin, as depthOnlyBin does it, its
 // id the record's plus its place in the bin. Without a depth test (Always,
@@ -291,12 +343,10 @@ void visibilityBin(const DrawExecution& draw, const PackedTriangle* triangles, c
       auto row = [&](int y, const Mask& inside) { windowRow(from, y, inside); };
       if (from >= 0 && forEachWindowRow<kWindowColumns>(t, from, xa, xb, ya, yb, row)) continue;
     }
-    forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
-      covered += uint64_t(last - first + 1);
-      float* depthRow = readsDepth ? fb.depth().data() + fb.pixelIndex(0, y) : nullptr;
-      int32_t* winnerAtFirst = record.tileWinners + size_t(y - tile.y0) * tileWidth + size_t(first - tile.x0);
-      passed += visibilityFragments<Func, WriteDepth>(draw, t, first, last, y, depthRow, winnerAtFirst, id);
-    });
+    FragmentCounts counts;
+    visibilityWideRows<Func, WriteDepth>(draw, t, tile, xa, xb, ya, yb, fb, record, id, counts);
+    covered += counts.covered;
+    passed += counts.passed;
   }
   stats.fragmentsCovered += covered;
   stats.fragmentsPassed += passed;
