@@ -253,9 +253,9 @@ struct FragmentCounts {
 // loop, whose last columns GCC leaves scalar; the loop only where the tile
 // is narrower than a window, or for a draw that reads no depth. zdm2's
 // camera pass 29.9 to 28.2 ms, the box field's 47.7 to 46.7, the spheres'
-// 85.2 to 86.3: they have almost no such triangles, yet visibilityBin's
-// code for the others ran 12 % more instructions with this path added
-// (15 % inlined, hence the call).
+// 85.2 to 86.3: the spheres have almost no such triangles, yet
+// visibilityBin's code for their others ran 12 % more instructions with
+// this path added (15 % with it inlined, hence the call).
 template <CompareFunc Func, bool WriteDepth>
 SL_SIMD_CLONES [[gnu::noinline]] void visibilityWideRows(const DrawExecution& draw, const SetupTriangle& t,
                                                          const TileRect& tile, int xa, int xb, int ya, int yb,
