@@ -255,7 +255,7 @@ struct FragmentCounts {
 // camera pass 29.9 to 28.2 ms, the box field's 47.7 to 46.7, the spheres'
 // 85.2 to 86.3: the spheres have almost no such triangles, yet
 // visibilityBin's code for their others ran 12 % more instructions with
-// this path added (15 % with it inlined, hence the call).
+// this path added (13 % with it inlined, hence the call).
 template <CompareFunc Func, bool WriteDepth>
 SL_SIMD_CLONES [[gnu::noinline]] void visibilityWideRows(const DrawExecution& draw, const SetupTriangle& t,
                                                          const TileRect& tile, int xa, int xb, int ya, int yb,
