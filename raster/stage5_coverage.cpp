@@ -257,10 +257,10 @@ struct FragmentCounts {
 // visibilityBin's code for their others ran 12 % more instructions with
 // this path added (13 % with it inlined, hence the call).
 template <CompareFunc Func, bool WriteDepth>
-SL_SIMD_CLONES [[gnu::noinline]] void visibilityWideRows(const DrawExecution& draw, const SetupTriangle& t,
-                                                         const TileRect& tile, int xa, int xb, int ya, int yb,
-                                                         Framebuffer& fb, const VisibilityRecord& record, int32_t id,
-                                                         FragmentCounts& counts) {
+SL_SIMD_CLONES [[gnu::noinline]] FragmentCounts visibilityWideRows(const DrawExecution& draw, const SetupTriangle& t,
+                                                                   const TileRect& tile, int xa, int xb, int ya,
+                                                                   int yb, Framebuffer& fb,
+                                                                   const VisibilityRecord& record, int32_t id) {
   constexpr bool readsDepth = Func != CompareFunc::Always || WriteDepth;
   const size_t tileWidth = size_t(tile.x1 - tile.x0);
   uint64_t covered = 0, passed = 0;
@@ -284,8 +284,7 @@ SL_SIMD_CLONES [[gnu::noinline]] void visibilityWideRows(const DrawExecution& dr
         passes += pass;
       });
     });
-    counts = {covered, setLanes(passes)};
-    return;
+    return {covered, setLanes(passes)};
   }
   forEachSpan(t, xa, xb, ya, yb, [&](int y, int first, int last) {
     covered += uint64_t(last - first + 1);
@@ -293,7 +292,7 @@ SL_SIMD_CLONES [[gnu::noinline]] void visibilityWideRows(const DrawExecution& dr
     int32_t* winnerAtFirst = record.tileWinners + size_t(y - tile.y0) * tileWidth + size_t(first - tile.x0);
     passed += visibilityFragments<Func, WriteDepth>(draw, t, first, last, y, depthRow, winnerAtFirst, id);
   });
-  counts = {covered, passed};
+  return {covered, passed};
 }
 
 // The first pass over a tile's bin of one chunk: each triangle unpacked and
@@ -343,8 +342,7 @@ void visibilityBin(const DrawExecution& draw, const PackedTriangle* triangles, c
       auto row = [&](int y, const Mask& inside) { windowRow(from, y, inside); };
       if (from >= 0 && forEachWindowRow<kWindowColumns>(t, from, xa, xb, ya, yb, row)) continue;
     }
-    FragmentCounts counts;
-    visibilityWideRows<Func, WriteDepth>(draw, t, tile, xa, xb, ya, yb, fb, record, id, counts);
+    const FragmentCounts counts = visibilityWideRows<Func, WriteDepth>(draw, t, tile, xa, xb, ya, yb, fb, record, id);
     covered += counts.covered;
     passed += counts.passed;
   }
